@@ -1,0 +1,110 @@
+"""From the release on disk to standardised 25 fps sequences, per DESIGN.md section 1."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from motionlab.data.h36m import (
+    SUBACTIONS,
+    TEST_SUBJECT,
+    TRAIN_SUBJECTS,
+    SequenceId,
+    resolve_actions,
+    sequence_ids,
+)
+from motionlab.data.normalization import Normalization
+from motionlab.data.reader import DataError
+from motionlab.data.release import load_recordings
+from motionlab.data.windows import cut_test_windows
+
+
+@dataclass
+class MotionData:
+    """Everything a run reads: standardised 25 fps sequences, statistics, what is absent.
+
+    Sequences hold ``normalization.width`` pose columns, followed by one one-hot column
+    per action in use when ``one_hot`` is set.
+    """
+
+    source: str
+    actions: tuple[str, ...]
+    one_hot: bool
+    normalization: Normalization
+    train: dict[SequenceId, np.ndarray]
+    test: dict[SequenceId, np.ndarray]
+    missing: list[SequenceId]
+
+    @property
+    def width(self) -> int:
+        """Columns a model reads and writes (pose columns plus one-hot columns)."""
+        return self.normalization.width + (len(self.actions) if self.one_hot else 0)
+
+    @property
+    def evaluable_actions(self) -> tuple[str, ...]:
+        """Actions whose two test recordings are both present."""
+        return tuple(
+            a for a in self.actions
+            if all(SequenceId(TEST_SUBJECT, a, k) in self.test for k in SUBACTIONS)
+        )
+
+    @property
+    def missing_actions(self) -> tuple[str, ...]:
+        return tuple(a for a in self.actions if a not in self.evaluable_actions)
+
+    def test_windows(self, action: str, future_frames: int) -> np.ndarray:
+        """The 8 official windows of an action: (8, 50 + future_frames, width) float32."""
+        return cut_test_windows(
+            self.test[SequenceId(TEST_SUBJECT, action, 1)],
+            self.test[SequenceId(TEST_SUBJECT, action, 2)],
+            future_frames,
+        )
+
+
+def load_motion_data(
+    path: str | os.PathLike[str],
+    actions: str | list[str] | tuple[str, ...] = "all",
+    one_hot: bool = False,
+    allow_missing: bool = False,
+    cache_dir: str | os.PathLike[str] | None = None,
+    normalization: Normalization | None = None,
+    with_train: bool = True,
+) -> MotionData:
+    """Read, subsample to 25 fps and standardise the recordings of the actions in use.
+
+    Statistics come from the training recordings unless given (a checkpoint carries its
+    own, so evaluating a trained model reads only the test subject).
+    """
+    actions = resolve_actions(actions)
+    train_ids = sequence_ids(TRAIN_SUBJECTS, actions) if with_train or normalization is None else []
+    test_ids = sequence_ids((TEST_SUBJECT,), actions)
+    recordings = load_recordings(path, train_ids + test_ids, allow_missing, cache_dir)
+    raw_train = {s: x for s, x in recordings.sequences.items() if s.subject != TEST_SUBJECT}
+    if normalization is None:
+        if not raw_train:
+            raise DataError(f"{recordings.source}: no training recordings to compute statistics")
+        normalization = Normalization.from_frames(raw_train.values())
+
+    def prepare(sequence: SequenceId, raw: np.ndarray) -> np.ndarray:
+        frames = normalization.normalize(raw[::2])
+        if not one_hot:
+            return frames
+        label = np.zeros((len(frames), len(actions)), dtype=np.float32)
+        label[:, actions.index(sequence.action)] = 1.0
+        return np.concatenate([frames, label], axis=1)
+
+    return MotionData(
+        source=recordings.source,
+        actions=actions,
+        one_hot=one_hot,
+        normalization=normalization,
+        train={s: prepare(s, x) for s, x in raw_train.items()} if with_train else {},
+        test={
+            s: prepare(s, x)
+            for s, x in recordings.sequences.items()
+            if s.subject == TEST_SUBJECT
+        },
+        missing=recordings.missing,
+    )

@@ -1,0 +1,80 @@
+"""Loading the recordings a run needs, with the missing ones named up front."""
+
+from __future__ import annotations
+
+import os
+import warnings
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from motionlab.data.cache import ArrayCache
+from motionlab.data.h36m import SequenceId
+from motionlab.data.reader import DataError, open_source
+
+DEFAULT_DATA_PATH = "data/h3.6m.zip"
+
+
+def default_data_path() -> str:
+    """``$MOTIONLAB_H36M`` if set, else ``data/h3.6m.zip`` under the working directory."""
+    return os.environ.get("MOTIONLAB_H36M") or DEFAULT_DATA_PATH
+
+
+@dataclass
+class Recordings:
+    """Raw 50 Hz recordings (float32, frames x 99) by sequence, and the ones absent."""
+
+    source: str
+    sequences: dict[SequenceId, np.ndarray]
+    missing: list[SequenceId] = field(default_factory=list)
+
+
+def load_recordings(
+    path: str | os.PathLike[str],
+    wanted: Iterable[SequenceId],
+    allow_missing: bool = False,
+    cache_dir: str | os.PathLike[str] | None = None,
+) -> Recordings:
+    """Read the wanted recordings from the release at ``path``, through the cache.
+
+    Missing recordings are an error listing every one of them, unless ``allow_missing``,
+    in which case they are skipped with a single warning and reported in ``missing``.
+    """
+    source = open_source(path)
+    wanted = list(dict.fromkeys(wanted))
+    missing = [s for s in wanted if s not in source.members]
+    if missing and not allow_missing:
+        listing = " ".join(s.relpath.removesuffix(".txt") for s in missing)
+        raise DataError(
+            f"{source.path}: {len(missing)} of {len(wanted)} recordings needed are missing: "
+            f"{listing}. Use the full release, or set data.allow_missing=true to skip them "
+            "(actions without test recordings are then reported as missing)."
+        )
+    if missing:
+        warnings.warn(
+            f"{source.path}: skipping {len(missing)} missing recordings: "
+            + " ".join(s.relpath.removesuffix(".txt") for s in missing),
+            stacklevel=2,
+        )
+    cache = ArrayCache(cache_dir)
+    present = [s for s in wanted if s in source.members]
+    sequences: dict[SequenceId, np.ndarray] = {}
+    to_parse = []
+    for sequence in present:
+        cached = cache.get(source.fingerprint(sequence))
+        if cached is None:
+            to_parse.append(sequence)
+        else:
+            sequences[sequence] = cached
+    for sequence in tqdm(to_parse, desc=f"parsing {Path(source.path).name}", unit="file",
+                         disable=not to_parse or None):
+        sequences[sequence] = source.read(sequence)
+        cache.put(source.fingerprint(sequence), sequences[sequence])
+    return Recordings(
+        source=str(source.path),
+        sequences={s: sequences[s] for s in present},
+        missing=missing,
+    )

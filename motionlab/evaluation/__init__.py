@@ -1,0 +1,1 @@
+"""The official evaluation protocol: angle conversions, test windows and errors."""

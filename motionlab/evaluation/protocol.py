@@ -1,0 +1,75 @@
+"""The official error measure: Euler-angle distance on the 8 SRNN windows per action."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+
+import torch
+
+from motionlab.data.h36m import FRAME_MS
+from motionlab.data.normalization import Normalization
+from motionlab.evaluation.angles import poses_to_euler
+
+#: Milliseconds reported by the paper (80-400) and by later work (560, 1000).
+REPORT_MS: tuple[int, ...] = (80, 160, 320, 400, 560, 1000)
+#: Columns 0..5 (global translation and rotation) never count.
+GLOBAL_COLUMNS = 6
+#: A ground-truth column that moves less than this over the evaluated frames is skipped.
+MIN_GT_STD = 1e-4
+
+PROTOCOL_NAME = "srnn-8-windows-euler"
+
+
+def frame_of_ms(ms: int) -> int:
+    """Index of the predicted frame that lies ``ms`` after the last observed one."""
+    if ms % FRAME_MS or ms <= 0:
+        raise ValueError(f"{ms} ms is not a positive multiple of {FRAME_MS} ms")
+    return ms // FRAME_MS - 1
+
+
+def euler_error(predicted: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Per-window, per-frame error between Euler poses: (B, T, 99) x2 -> (B, T).
+
+    The global columns are zeroed in both; the columns kept are those whose ground truth
+    varies (std > 1e-4) over the evaluated frames of that window - chosen from the ground
+    truth, never from the prediction.
+    """
+    predicted = predicted.clone()
+    target = target.clone()
+    predicted[..., :GLOBAL_COLUMNS] = 0
+    target[..., :GLOBAL_COLUMNS] = 0
+    keep = target.std(dim=1, correction=0, keepdim=True) > MIN_GT_STD
+    squared = torch.where(keep, (target - predicted) ** 2, torch.zeros_like(target))
+    return squared.sum(dim=-1).sqrt()
+
+
+def to_euler(normalized: torch.Tensor, normalization: Normalization) -> torch.Tensor:
+    """Standardised model-space frames (label columns ignored) -> raw Euler poses."""
+    return poses_to_euler(normalization.denormalize(normalized[..., : normalization.width]))
+
+
+Forecaster = Callable[[torch.Tensor, int], torch.Tensor]
+
+
+def evaluate_windows(
+    forecast_euler: Forecaster,
+    windows: Mapping[str, torch.Tensor],
+    normalization: Normalization,
+    source_frames: int = 50,
+) -> dict[str, torch.Tensor]:
+    """Mean error per predicted frame for each action: {action: (T,) float64}.
+
+    ``windows[action]`` is (8, source_frames + T, width) in model space;
+    ``forecast_euler(observed, T)`` returns (8, T, 99) Euler poses.
+    """
+    errors = {}
+    for action, window in windows.items():
+        observed, future = window[:, :source_frames], window[:, source_frames:]
+        predicted = forecast_euler(observed, future.shape[1])
+        errors[action] = euler_error(predicted, to_euler(future, normalization)).mean(dim=0)
+    return errors
+
+
+def pick_ms(per_frame: torch.Tensor, ms: Sequence[int] = REPORT_MS) -> dict[int, float]:
+    """The errors at the reported milliseconds that the prediction reaches."""
+    return {m: float(per_frame[frame_of_ms(m)]) for m in ms if frame_of_ms(m) < len(per_frame)}
