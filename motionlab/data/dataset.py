@@ -7,7 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motionlab.data.cache import ArrayCache
 from motionlab.data.h36m import (
+    NUM_COLUMNS,
     SUBACTIONS,
     TEST_SUBJECT,
     TRAIN_SUBJECTS,
@@ -17,7 +19,7 @@ from motionlab.data.h36m import (
 )
 from motionlab.data.normalization import Normalization
 from motionlab.data.reader import DataError
-from motionlab.data.release import load_recordings
+from motionlab.data.release import Recordings, load_recordings
 from motionlab.data.windows import cut_test_windows
 
 
@@ -85,7 +87,7 @@ def load_motion_data(
     if normalization is None:
         if not raw_train:
             raise DataError(f"{recordings.source}: no training recordings to compute statistics")
-        normalization = Normalization.from_frames(raw_train.values())
+        normalization = _training_statistics(recordings, raw_train, cache_dir)
 
     def prepare(sequence: SequenceId, raw: np.ndarray) -> np.ndarray:
         frames = normalization.normalize(raw[::2])
@@ -108,3 +110,19 @@ def load_motion_data(
         },
         missing=recordings.missing,
     )
+
+
+def _training_statistics(
+    recordings: Recordings,
+    raw_train: dict[SequenceId, np.ndarray],
+    cache_dir: str | os.PathLike[str] | None,
+) -> Normalization:
+    """Normalisation statistics, cached under the fingerprints of the recordings used."""
+    cache = ArrayCache(cache_dir)
+    key = "stats:" + "|".join(sorted(recordings.fingerprints[s] for s in raw_train))
+    cached = cache.get(key)
+    if cached is not None and cached.shape == (3, NUM_COLUMNS):
+        return Normalization.from_array(cached)
+    normalization = Normalization.from_frames(raw_train.values())
+    cache.put(key, normalization.to_array())
+    return normalization

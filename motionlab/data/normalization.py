@@ -31,13 +31,15 @@ class Normalization:
     def from_frames(cls, frames: Iterable[np.ndarray]) -> Normalization:
         """Statistics over all frames of all given recordings (numpy, population std).
 
-        Computed in float64 from the float32 values the reader keeps; the official code
-        accumulated in float32, which differs by about 1e-7 and never changes which
-        columns are dropped.
+        Two passes in float64 over the float32 values the reader keeps (the official code
+        accumulated in float32; the difference is about 1e-7 and never changes which
+        columns are dropped).
         """
-        stacked = np.concatenate([np.asarray(f, dtype=np.float64) for f in frames], axis=0)
-        mean = stacked.mean(axis=0)
-        std = stacked.std(axis=0)
+        frames = list(frames)
+        count = sum(len(f) for f in frames)
+        mean = sum(np.asarray(f, dtype=np.float64).sum(axis=0) for f in frames) / count
+        var = sum(((np.asarray(f, dtype=np.float64) - mean) ** 2).sum(axis=0) for f in frames)
+        std = np.sqrt(var / count)
         keep = std >= MIN_STD
         std = np.where(keep, std, 1.0)
         return cls(mean=mean, std=std, dims_to_use=np.flatnonzero(keep).astype(np.int64))
@@ -65,6 +67,17 @@ class Normalization:
                            device=values.device)
         full[..., torch.as_tensor(self.dims_to_use, device=values.device)] = values
         return full * std + mean
+
+    def to_array(self) -> np.ndarray:
+        """(3, 99) float64: mean, std and a 0/1 row marking the columns in use."""
+        used = np.zeros(NUM_COLUMNS)
+        used[self.dims_to_use] = 1.0
+        return np.stack([self.mean, self.std, used])
+
+    @classmethod
+    def from_array(cls, array: np.ndarray) -> Normalization:
+        return cls(mean=array[0].copy(), std=array[1].copy(),
+                   dims_to_use=np.flatnonzero(array[2]).astype(np.int64))
 
     def state_dict(self) -> dict[str, list[float] | list[int]]:
         """Plain lists, so the statistics travel inside a checkpoint's hyperparameters."""

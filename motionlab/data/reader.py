@@ -100,8 +100,9 @@ class FolderSource(ReleaseSource):
         return (self.path / self.members[sequence]).read_bytes()
 
     def fingerprint(self, sequence: SequenceId) -> str:
-        stat = (self.path / self.members[sequence]).stat()
-        return f"file:{(self.path / self.members[sequence]).resolve()}:{stat.st_size}:{stat.st_mtime_ns}"
+        file = (self.path / self.members[sequence]).resolve()
+        stat = file.stat()
+        return f"file:{file}:{stat.st_size}:{stat.st_mtime_ns}"
 
 
 def open_source(path: str | os.PathLike[str]) -> ReleaseSource:

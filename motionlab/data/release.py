@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+import logging
 import os
-import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -12,8 +12,10 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from motionlab.data.cache import ArrayCache
-from motionlab.data.h36m import SequenceId
+from motionlab.data.h36m import ACTIONS, SequenceId
 from motionlab.data.reader import DataError, open_source
+
+log = logging.getLogger(__name__)
 
 DEFAULT_DATA_PATH = "data/h3.6m.zip"
 
@@ -30,6 +32,12 @@ class Recordings:
     source: str
     sequences: dict[SequenceId, np.ndarray]
     missing: list[SequenceId] = field(default_factory=list)
+    #: What each recording's content is keyed by (see :meth:`ReleaseSource.fingerprint`).
+    fingerprints: dict[SequenceId, str] = field(default_factory=dict)
+
+
+def _reading_order(sequence: SequenceId) -> tuple[int, int, int]:
+    return sequence.subject, ACTIONS.index(sequence.action), sequence.subaction
 
 
 def load_recordings(
@@ -45,7 +53,7 @@ def load_recordings(
     """
     source = open_source(path)
     wanted = list(dict.fromkeys(wanted))
-    missing = [s for s in wanted if s not in source.members]
+    missing = sorted((s for s in wanted if s not in source.members), key=_reading_order)
     if missing and not allow_missing:
         listing = " ".join(s.relpath.removesuffix(".txt") for s in missing)
         raise DataError(
@@ -54,10 +62,9 @@ def load_recordings(
             "(actions without test recordings are then reported as missing)."
         )
     if missing:
-        warnings.warn(
-            f"{source.path}: skipping {len(missing)} missing recordings: "
-            + " ".join(s.relpath.removesuffix(".txt") for s in missing),
-            stacklevel=2,
+        log.warning(
+            "%s: skipping %d missing recordings: %s", source.path, len(missing),
+            " ".join(s.relpath.removesuffix(".txt") for s in missing),
         )
     cache = ArrayCache(cache_dir)
     present = [s for s in wanted if s in source.members]
@@ -77,4 +84,5 @@ def load_recordings(
         source=str(source.path),
         sequences={s: sequences[s] for s in present},
         missing=missing,
+        fingerprints={s: source.fingerprint(s) for s in present},
     )

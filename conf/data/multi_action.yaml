@@ -1,0 +1,6 @@
+# All 15 actions in one model (the paper's "MA" rows).
+path: ${oc.env:MOTIONLAB_H36M,data/h3.6m.zip}  # h3.6m.zip itself, or the folder holding S1/
+actions: all
+one_hot: true          # supervised multi-action: append the action label; false = unsupervised
+allow_missing: false   # true: skip absent recordings with one warning, list unevaluable actions
+cache_dir: null        # parsed-array cache; null = $MOTIONLAB_CACHE or ~/.cache/motionlab

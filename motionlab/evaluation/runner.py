@@ -1,0 +1,94 @@
+"""Run any forecaster through the protocol and collect the results the tools share."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import torch
+from torch import nn
+
+from motionlab.data.dataset import MotionData
+from motionlab.data.h36m import FPS, FRAME_MS, TEST_SUBJECT
+from motionlab.data.normalization import Normalization
+from motionlab.data.windows import NUM_TEST_WINDOWS, SOURCE_FRAMES, SRNN_SEED
+from motionlab.evaluation.protocol import (
+    MIN_GT_STD,
+    PROTOCOL_NAME,
+    REPORT_MS,
+    Forecaster,
+    evaluate_windows,
+    pick_ms,
+    to_euler,
+)
+
+
+def euler_forecaster(model: nn.Module, normalization: Normalization) -> Forecaster:
+    """Wrap a model so that it maps standardised observed frames to Euler poses.
+
+    Baselines (``space == "euler"``) read Euler angles; learned models read and write
+    standardised exp-maps, turned into Euler poses afterwards.
+    """
+    if getattr(model, "space", "normalized") == "euler":
+        return lambda observed, frames: model(to_euler(observed, normalization), frames)
+
+    def forecast(observed: torch.Tensor, frames: int) -> torch.Tensor:
+        return to_euler(model(observed, frames), normalization)
+
+    return forecast
+
+
+def protocol_description(future_frames: int) -> dict[str, Any]:
+    """What exactly was computed, stored beside every number."""
+    return {
+        "name": PROTOCOL_NAME,
+        "subject": TEST_SUBJECT,
+        "windows_per_action": NUM_TEST_WINDOWS,
+        "seed": SRNN_SEED,
+        "fps": FPS,
+        "observed_frames": SOURCE_FRAMES,
+        "predicted_frames": future_frames,
+        "metric": "euler: sqrt of summed squared Euler-angle differences, global columns zeroed",
+        "column_mask": f"ground-truth std > {MIN_GT_STD} over the {future_frames} predicted frames",
+    }
+
+
+@torch.no_grad()
+def evaluate_model(
+    model: nn.Module,
+    data: MotionData,
+    horizon_ms: int = 1000,
+    name: str | None = None,
+    ms: Sequence[int] = REPORT_MS,
+) -> dict[str, Any]:
+    """Evaluate on every action of ``data`` with test recordings; list the others.
+
+    Returns the ``results.json`` structure: per-action errors at the reported ms, the
+    average over the evaluated actions, per-frame curves and the protocol used.
+    """
+    frames = horizon_ms // FRAME_MS
+    model.eval()
+    device = next(iter(model.parameters()), torch.empty(0)).device
+    windows = {
+        action: torch.from_numpy(data.test_windows(action, frames)).to(device)
+        for action in data.evaluable_actions
+    }
+    per_frame = evaluate_windows(euler_forecaster(model, data.normalization), windows,
+                                 data.normalization)
+    picked = {action: pick_ms(curve, ms) for action, curve in per_frame.items()}
+    reported = [m for m in ms if m <= horizon_ms]
+    average = {
+        m: sum(p[m] for p in picked.values()) / len(picked) for m in reported
+    } if picked else {}
+    return {
+        "model": name or getattr(model, "name", type(model).__name__),
+        "protocol": protocol_description(frames),
+        "source": data.source,
+        "ms": reported,
+        "actions": {a: {str(m): v for m, v in p.items()} for a, p in picked.items()},
+        "average": {str(m): v for m, v in average.items()},
+        "evaluated_actions": list(data.evaluable_actions),
+        "missing_actions": list(data.missing_actions),
+        "missing_recordings": [s.relpath for s in data.missing],
+        "per_frame": {a: curve.tolist() for a, curve in per_frame.items()},
+    }

@@ -1,0 +1,40 @@
+"""Shared fixtures: synthetic releases in the real file format, and the real data if any."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from motionlab.data.synthetic import write_synthetic_release
+
+REPO = Path(__file__).resolve().parents[1]
+REAL_DATA = Path(os.environ.get("MOTIONLAB_H36M") or REPO.parent / "shared/data/h3.6m.zip")
+
+
+@pytest.fixture(autouse=True)
+def _private_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch):
+    """Every test session gets its own parse cache: tests never read a stale user cache."""
+    monkeypatch.setenv("MOTIONLAB_CACHE", str(tmp_path_factory.getbasetemp() / "cache"))
+
+
+@pytest.fixture(scope="session")
+def synthetic_folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A small full release (all subjects and actions) as an unpacked folder."""
+    return write_synthetic_release(tmp_path_factory.mktemp("release"))
+
+
+@pytest.fixture(scope="session")
+def small_release(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Two actions only: quick to write and read for reader tests."""
+    return write_synthetic_release(
+        tmp_path_factory.mktemp("small"), actions=("walking", "eating"), frames=360
+    )
+
+
+@pytest.fixture(scope="session")
+def real_data() -> Path:
+    if not REAL_DATA.exists():
+        pytest.skip(f"real Human3.6M data not found at {REAL_DATA} (set MOTIONLAB_H36M)")
+    return REAL_DATA
