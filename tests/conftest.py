@@ -13,10 +13,13 @@ REPO = Path(__file__).resolve().parents[1]
 REAL_DATA = Path(os.environ.get("MOTIONLAB_H36M") or REPO.parent / "shared/data/h3.6m.zip")
 
 
-@pytest.fixture(autouse=True)
-def _private_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch):
+@pytest.fixture(autouse=True, scope="session")
+def _private_cache(tmp_path_factory: pytest.TempPathFactory):
     """Every test session gets its own parse cache: tests never read a stale user cache."""
-    monkeypatch.setenv("MOTIONLAB_CACHE", str(tmp_path_factory.getbasetemp() / "cache"))
+    patch = pytest.MonkeyPatch()
+    patch.setenv("MOTIONLAB_CACHE", str(tmp_path_factory.getbasetemp() / "cache"))
+    yield
+    patch.undo()
 
 
 @pytest.fixture(scope="session")

@@ -1,0 +1,72 @@
+"""Load and evaluation times of the foundation: cold parse, cached load, three baselines.
+
+    python benchmarks/load_and_evaluate.py [--data PATH]
+
+Cold: a fresh, empty cache (the text of every recording is parsed). Cached: the same
+load again. Then the protocol for zero-velocity and running averages of 2 and 4 frames,
+all 1000 ms, from the cached data - the cost of `python -m motionlab.evaluate` after
+start-up. Each timing is the median of --repeats runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from motionlab.data import load_motion_data
+from motionlab.evaluation.runner import evaluate_model
+from motionlab.models import RunningAverage
+
+DEFAULT_DATA = Path(__file__).resolve().parents[2] / "shared/data/h3.6m.zip"
+
+
+def timed(function, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--data", default=os.environ.get("MOTIONLAB_H36M") or DEFAULT_DATA)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    logging.disable(logging.WARNING)  # the missing-file warning, once per load
+
+    with tempfile.TemporaryDirectory() as cache:
+        def load():
+            return load_motion_data(args.data, allow_missing=True, cache_dir=cache)
+
+        cold = timed(load, 1)
+        cached = timed(load, args.repeats)
+        data = load()
+        baselines = [RunningAverage(k) for k in (1, 2, 4)]
+        evaluation = timed(lambda: [evaluate_model(m, data, 1000) for m in baselines],
+                           args.repeats)
+
+        def load_and_evaluate_all():
+            loaded = load()
+            return [evaluate_model(m, loaded, 1000) for m in baselines]
+
+        together = timed(load_and_evaluate_all, args.repeats)
+
+    print(f"data: {args.data} ({len(data.evaluable_actions)} evaluable actions)")
+    print(f"{'step':<44} {'seconds':>8}")
+    print(f"{'cold load (parse every recording)':<44} {cold:8.2f}")
+    print(f"{'cached load':<44} {cached:8.2f}")
+    print(f"{'evaluate 3 baselines (data in memory)':<44} {evaluation:8.2f}")
+    print(f"{'cached load + evaluate 3 baselines':<44} {together:8.2f}")
+    print(f"cold / cached load: {cold / cached:.1f}x; target for cached load + 3 baselines: < 5 s "
+          f"({'met' if together < 5 else 'NOT met'})")
+
+
+if __name__ == "__main__":
+    main()

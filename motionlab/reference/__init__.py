@@ -1,0 +1,23 @@
+"""The paper's published numbers (``martinez2017.csv``), the one typed-in source of them."""
+
+from __future__ import annotations
+
+import csv
+from functools import cache
+from importlib import resources
+
+PAPER_MS: tuple[int, ...] = (80, 160, 320, 400)
+
+
+@cache
+def published() -> dict[tuple[str, str], dict[int, float]]:
+    """{(paper row, action): {ms: error}} for every cell of Tables 1 and 2.
+
+    Row names are the paper's ("Zero-velocity", "Residual sup. (MA)", ...); actions are
+    the release's names, plus "average" for Table 2's 15-action average.
+    """
+    text = resources.files(__package__).joinpath("martinez2017.csv").read_text()
+    rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
+    return {
+        (r["row"], r["action"]): {ms: float(r[str(ms)]) for ms in PAPER_MS} for r in rows
+    }

@@ -1,0 +1,67 @@
+"""``python -m motionlab.evaluate``: the table, results.json/.csv, and clear errors."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+from motionlab.evaluate import evaluate
+
+CONF = str(Path(__file__).resolve().parents[1] / "conf")
+
+
+def run_cli(*overrides: str, cwd: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    return subprocess.run(
+        [sys.executable, "-m", "motionlab.evaluate", *overrides],
+        cwd=cwd, capture_output=True, text=True, env=env, timeout=300,
+    )
+
+
+def test_compose_and_evaluate_running_average(synthetic_folder: Path) -> None:
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        cfg = compose("evaluate", overrides=[
+            "model=running_average", "model.frames=4", f"data.path={synthetic_folder}",
+        ])
+    results = evaluate(cfg)
+    assert results["model"] == "running_average_4"
+    assert results["ms"] == [80, 160, 320, 400, 560, 1000]
+    assert len(results["actions"]) == 15 and results["missing_actions"] == []
+    for m in results["ms"]:
+        mean = sum(v[str(m)] for v in results["actions"].values()) / 15
+        assert results["average"][str(m)] == pytest.approx(mean)
+    assert len(results["per_frame"]["walking"]) == 25
+
+
+def test_cli_writes_table_json_and_csv(tmp_path: Path) -> None:
+    from motionlab.data.synthetic import write_synthetic_release
+
+    path = write_synthetic_release(tmp_path / "data", skip=["S5/waiting_1"])
+    done = run_cli("model=zero_velocity", f"data.path={path}", "data.allow_missing=true",
+                   f"paths.output_dir={tmp_path / 'out'}", "horizon_ms=400", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "walking" in done.stdout and "(no test recordings)" in done.stdout
+    [json_file] = list((tmp_path / "out").rglob("results.json"))
+    results = json.loads(json_file.read_text())
+    assert results["ms"] == [80, 160, 320, 400]
+    assert results["missing_actions"] == ["waiting"]
+    assert results["missing_recordings"] == ["S5/waiting_1.txt"]
+    assert set(results["actions"]["walking"]) == {"80", "160", "320", "400"}
+    rows = list(csv.reader((json_file.parent / "results.csv").open()))
+    assert rows[0] == ["model", "metric", "action", "80", "160", "320", "400"]
+    assert ["zero_velocity", "euler", "waiting", "", "", "", ""] in rows
+    assert rows[-1][2] == "average"
+
+
+def test_cli_missing_data_is_one_clear_line(tmp_path: Path) -> None:
+    done = run_cli("data.path=/no/such/h3.6m.zip", f"paths.output_dir={tmp_path}", cwd=tmp_path)
+    assert done.returncode == 2
+    assert "error: /no/such/h3.6m.zip: no such file or folder" in done.stderr
+    assert "Traceback" not in done.stderr
