@@ -42,6 +42,7 @@ def main() -> None:
     logging.disable(logging.WARNING)  # the missing-file warning, once per load
 
     with tempfile.TemporaryDirectory() as cache:
+
         def load():
             return load_motion_data(args.data, allow_missing=True, cache_dir=cache)
 
@@ -49,8 +50,7 @@ def main() -> None:
         cached = timed(load, args.repeats)
         data = load()
         baselines = [RunningAverage(k) for k in (1, 2, 4)]
-        evaluation = timed(lambda: [evaluate_model(m, data, 1000) for m in baselines],
-                           args.repeats)
+        evaluation = timed(lambda: [evaluate_model(m, data, 1000) for m in baselines], args.repeats)
 
         def load_and_evaluate_all():
             loaded = load()
@@ -64,8 +64,10 @@ def main() -> None:
     print(f"{'cached load':<44} {cached:8.2f}")
     print(f"{'evaluate 3 baselines (data in memory)':<44} {evaluation:8.2f}")
     print(f"{'cached load + evaluate 3 baselines':<44} {together:8.2f}")
-    print(f"cold / cached load: {cold / cached:.1f}x; target for cached load + 3 baselines: < 5 s "
-          f"({'met' if together < 5 else 'NOT met'})")
+    print(
+        f"cold / cached load: {cold / cached:.1f}x; target for cached load + 3 baselines: < 5 s "
+        f"({'met' if together < 5 else 'NOT met'})"
+    )
 
 
 if __name__ == "__main__":

@@ -19,6 +19,7 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.config import data_from_config, friendly_errors
+from motionlab.errors import ConfigError
 from motionlab.evaluation.results import format_table, write_results
 from motionlab.evaluation.runner import evaluate_model
 
@@ -26,7 +27,7 @@ from motionlab.evaluation.runner import evaluate_model
 def evaluate(cfg: DictConfig) -> dict[str, Any]:
     """Build the model and data that ``cfg`` names, evaluate, and return the results."""
     if cfg.ckpt:
-        raise ValueError("evaluating checkpoints needs the training module (not built yet)")
+        raise ConfigError("evaluating checkpoints needs the training module (not built yet)")
     model = instantiate(cfg.model).to(cfg.device)
     data = data_from_config(cfg.data)
     results = evaluate_model(model, data, horizon_ms=int(cfg.horizon_ms))

@@ -69,9 +69,7 @@ def test_identity() -> None:
     assert torch.equal(expmap_to_euler(t([0, 0, 0])), t([0, 0, 0]))
 
 
-@pytest.mark.parametrize(
-    ("axis", "rotation"), [(0, rot_x), (1, rot_y), (2, rot_z)]
-)
+@pytest.mark.parametrize(("axis", "rotation"), [(0, rot_x), (1, rot_y), (2, rot_z)])
 def test_quarter_turn_about_each_axis(axis: int, rotation) -> None:
     expmap = np.zeros(3)
     expmap[axis] = math.pi / 2

@@ -21,15 +21,24 @@ def run_cli(*overrides: str, cwd: Path) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
     return subprocess.run(
         [sys.executable, "-m", "motionlab.evaluate", *overrides],
-        cwd=cwd, capture_output=True, text=True, env=env, timeout=300,
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
     )
 
 
 def test_compose_and_evaluate_running_average(synthetic_folder: Path) -> None:
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("evaluate", overrides=[
-            "model=running_average", "model.frames=4", f"data.path={synthetic_folder}",
-        ])
+        cfg = compose(
+            "evaluate",
+            overrides=[
+                "model=running_average",
+                "model.frames=4",
+                f"data.path={synthetic_folder}",
+            ],
+        )
     results = evaluate(cfg)
     assert results["model"] == "running_average_4"
     assert results["ms"] == [80, 160, 320, 400, 560, 1000]
@@ -44,8 +53,14 @@ def test_cli_writes_table_json_and_csv(tmp_path: Path) -> None:
     from motionlab.data.synthetic import write_synthetic_release
 
     path = write_synthetic_release(tmp_path / "data", skip=["S5/waiting_1"])
-    done = run_cli("model=zero_velocity", f"data.path={path}", "data.allow_missing=true",
-                   f"paths.output_dir={tmp_path / 'out'}", "horizon_ms=400", cwd=tmp_path)
+    done = run_cli(
+        "model=zero_velocity",
+        f"data.path={path}",
+        "data.allow_missing=true",
+        f"paths.output_dir={tmp_path / 'out'}",
+        "horizon_ms=400",
+        cwd=tmp_path,
+    )
     assert done.returncode == 0, done.stderr
     assert "walking" in done.stdout and "(no test recordings)" in done.stdout
     [json_file] = list((tmp_path / "out").rglob("results.json"))

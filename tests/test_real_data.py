@@ -17,8 +17,17 @@ from motionlab.reference import PAPER_MS, published
 pytestmark = pytest.mark.real_data
 
 EVALUABLE_IN_SHARED_COPY = (
-    "walking", "eating", "smoking", "greeting", "phoning", "posing", "purchases",
-    "sitting", "takingphoto", "walkingdog", "walkingtogether",
+    "walking",
+    "eating",
+    "smoking",
+    "greeting",
+    "phoning",
+    "posing",
+    "purchases",
+    "sitting",
+    "takingphoto",
+    "walkingdog",
+    "walkingtogether",
 )
 
 

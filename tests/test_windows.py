@@ -6,15 +6,14 @@ import numpy as np
 import pytest
 
 from motionlab.data.windows import cut_test_windows, srnn_window_starts
+from motionlab.errors import DataError
 
 
 def official_find_indices_srnn(t1: int, t2: int) -> list[int]:
     """Straight transcription of the official draw (seq2seq_model.find_indices_srnn)."""
     rng = np.random.RandomState(1234567890)
     prefix, suffix = 50, 100
-    return [
-        rng.randint(16, (t1 if k % 2 == 0 else t2) - prefix - suffix) for k in range(8)
-    ]
+    return [rng.randint(16, (t1 if k % 2 == 0 else t2) - prefix - suffix) for k in range(8)]
 
 
 @pytest.mark.parametrize(("t1", "t2"), [(1200, 800), (3000, 3100), (170, 999)])
@@ -29,7 +28,7 @@ def test_fresh_generator_every_call() -> None:
 
 
 def test_too_short_sequence_is_refused() -> None:
-    with pytest.raises(ValueError, match="subaction 2"):
+    with pytest.raises(DataError, match="subaction 2"):
         srnn_window_starts(1000, 166)
 
 

@@ -48,7 +48,8 @@ class MotionData:
     def evaluable_actions(self) -> tuple[str, ...]:
         """Actions whose two test recordings are both present."""
         return tuple(
-            a for a in self.actions
+            a
+            for a in self.actions
             if all(SequenceId(TEST_SUBJECT, a, k) in self.test for k in SUBACTIONS)
         )
 
@@ -104,9 +105,7 @@ def load_motion_data(
         normalization=normalization,
         train={s: prepare(s, x) for s, x in raw_train.items()} if with_train else {},
         test={
-            s: prepare(s, x)
-            for s, x in recordings.sequences.items()
-            if s.subject == TEST_SUBJECT
+            s: prepare(s, x) for s, x in recordings.sequences.items() if s.subject == TEST_SUBJECT
         },
         missing=recordings.missing,
     )

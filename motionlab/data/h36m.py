@@ -9,6 +9,8 @@ from __future__ import annotations
 import re
 from typing import NamedTuple
 
+from motionlab.errors import ConfigError
+
 #: The 15 actions, in the order the official code builds its one-hot vectors.
 ACTIONS: tuple[str, ...] = (
     "walking",
@@ -75,14 +77,12 @@ def resolve_actions(actions: str | list[str] | tuple[str, ...]) -> tuple[str, ..
         names = list(actions)
     unknown = [a for a in names if a not in ACTIONS]
     if unknown:
-        raise ValueError(
-            f"unknown action(s) {unknown}; choose 'all' or any of: {', '.join(ACTIONS)}"
+        raise ConfigError(
+            f"data.actions: unknown action(s) {unknown}; use 'all' or any of: {', '.join(ACTIONS)}"
         )
     return tuple(a for a in ACTIONS if a in names)
 
 
 def sequence_ids(subjects: tuple[int, ...], actions: tuple[str, ...]) -> list[SequenceId]:
     """Every file of the given subjects and actions, in the official reading order."""
-    return [
-        SequenceId(s, a, k) for s in subjects for a in actions for k in SUBACTIONS
-    ]
+    return [SequenceId(s, a, k) for s in subjects for a in actions for k in SUBACTIONS]

@@ -63,8 +63,9 @@ class Normalization:
         values = normalized.to(torch.float32).to(torch.float64)
         mean = torch.as_tensor(self.mean, dtype=torch.float64, device=values.device)
         std = torch.as_tensor(self.std, dtype=torch.float64, device=values.device)
-        full = torch.zeros(*values.shape[:-1], NUM_COLUMNS, dtype=torch.float64,
-                           device=values.device)
+        full = torch.zeros(
+            *values.shape[:-1], NUM_COLUMNS, dtype=torch.float64, device=values.device
+        )
         full[..., torch.as_tensor(self.dims_to_use, device=values.device)] = values
         return full * std + mean
 
@@ -76,8 +77,11 @@ class Normalization:
 
     @classmethod
     def from_array(cls, array: np.ndarray) -> Normalization:
-        return cls(mean=array[0].copy(), std=array[1].copy(),
-                   dims_to_use=np.flatnonzero(array[2]).astype(np.int64))
+        return cls(
+            mean=array[0].copy(),
+            std=array[1].copy(),
+            dims_to_use=np.flatnonzero(array[2]).astype(np.int64),
+        )
 
     def state_dict(self) -> dict[str, list[float] | list[int]]:
         """Plain lists, so the statistics travel inside a checkpoint's hyperparameters."""

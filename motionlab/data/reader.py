@@ -17,10 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from motionlab.data.h36m import NUM_COLUMNS, SequenceId
-
-
-class DataError(Exception):
-    """The dataset on disk cannot be used as it is; the message says where and why."""
+from motionlab.errors import DataError
 
 
 class ReleaseSource(ABC):
@@ -44,8 +41,10 @@ class ReleaseSource(ABC):
 
     def where(self, sequence: SequenceId) -> str:
         """Human-readable location of a recording, for error messages."""
-        return f"{self.path}:{self.members[sequence]}" if self.path.is_file() else str(
-            self.path / self.members[sequence]
+        return (
+            f"{self.path}:{self.members[sequence]}"
+            if self.path.is_file()
+            else str(self.path / self.members[sequence])
         )
 
     def read(self, sequence: SequenceId) -> np.ndarray:

@@ -63,7 +63,9 @@ def load_recordings(
         )
     if missing:
         log.warning(
-            "%s: skipping %d missing recordings: %s", source.path, len(missing),
+            "%s: skipping %d missing recordings: %s",
+            source.path,
+            len(missing),
             " ".join(s.relpath.removesuffix(".txt") for s in missing),
         )
     cache = ArrayCache(cache_dir)
@@ -76,8 +78,12 @@ def load_recordings(
             to_parse.append(sequence)
         else:
             sequences[sequence] = cached
-    for sequence in tqdm(to_parse, desc=f"parsing {Path(source.path).name}", unit="file",
-                         disable=not to_parse or None):
+    for sequence in tqdm(
+        to_parse,
+        desc=f"parsing {Path(source.path).name}",
+        unit="file",
+        disable=not to_parse or None,
+    ):
         sequences[sequence] = source.read(sequence)
         cache.put(source.fingerprint(sequence), sequences[sequence])
     return Recordings(

@@ -7,6 +7,8 @@ to a folder (or zip) and read back by the very reader that reads the real releas
 from __future__ import annotations
 
 import os
+import shutil
+import tempfile
 import zipfile
 from collections.abc import Iterable
 from pathlib import Path
@@ -74,3 +76,23 @@ def write_synthetic_release(
         file.parent.mkdir(parents=True, exist_ok=True)
         file.write_text(text)
     return folder / "h3.6m" / "dataset"
+
+
+def ensure_synthetic_release(folder: str | os.PathLike[str]) -> Path:
+    """A full synthetic release under ``folder``, written once and reused afterwards.
+
+    Written into a temporary sibling and renamed, so a concurrent or interrupted run
+    never sees half a release.
+    """
+    folder = Path(folder)
+    dataset = folder / "h3.6m" / "dataset"
+    if dataset.is_dir():
+        return dataset
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}-"))
+    write_synthetic_release(staging)
+    try:
+        os.replace(staging, folder)
+    except OSError:  # another process finished first
+        shutil.rmtree(staging, ignore_errors=True)
+    return dataset

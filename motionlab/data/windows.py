@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from motionlab.data.h36m import SUBACTIONS
+from motionlab.errors import ConfigError, DataError
 
 SRNN_SEED = 1234567890
 NUM_TEST_WINDOWS = 8
@@ -27,8 +28,8 @@ def srnn_window_starts(
     lengths = {1: length_1, 2: length_2}
     for subaction, length in lengths.items():
         if length - SOURCE_FRAMES - MAX_FUTURE_FRAMES <= SKIP_FRAMES:
-            raise ValueError(
-                f"subaction {subaction} has {length} frames at 25 fps; the protocol needs "
+            raise DataError(
+                f"test recording S5 subaction {subaction} has {length} frames at 25 fps; the protocol needs "
                 f"more than {SKIP_FRAMES + SOURCE_FRAMES + MAX_FUTURE_FRAMES}"
             )
     rng = np.random.RandomState(seed)
@@ -45,7 +46,7 @@ def cut_test_windows(
 ) -> np.ndarray:
     """Stack the test windows of one action: (8, 50 + future_frames, columns)."""
     if not 1 <= future_frames <= MAX_FUTURE_FRAMES:
-        raise ValueError(f"future_frames must be in 1..{MAX_FUTURE_FRAMES}, got {future_frames}")
+        raise ConfigError(f"future_frames must be in 1..{MAX_FUTURE_FRAMES}, got {future_frames}")
     sequences = {1: sequence_1, 2: sequence_2}
     starts = srnn_window_starts(len(sequence_1), len(sequence_2))
     length = SOURCE_FRAMES + future_frames

@@ -8,6 +8,7 @@ import torch
 
 from motionlab.data.h36m import FRAME_MS
 from motionlab.data.normalization import Normalization
+from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
 
 #: Milliseconds reported by the paper (80-400) and by later work (560, 1000).
@@ -23,7 +24,7 @@ PROTOCOL_NAME = "srnn-8-windows-euler"
 def frame_of_ms(ms: int) -> int:
     """Index of the predicted frame that lies ``ms`` after the last observed one."""
     if ms % FRAME_MS or ms <= 0:
-        raise ValueError(f"{ms} ms is not a positive multiple of {FRAME_MS} ms")
+        raise ConfigError(f"{ms} ms is not a positive multiple of {FRAME_MS} ms")
     return ms // FRAME_MS - 1
 
 

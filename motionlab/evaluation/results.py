@@ -14,13 +14,15 @@ def format_table(results: dict[str, Any], metric: str = "actions") -> str:
     rows = results[metric]
     width = max([len(a) for a in [*rows, *results["missing_actions"], "average"]])
     header = f"{'ms':<{width}} | " + " | ".join(f"{m:>5}" for m in ms)
-    lines = [f"{results['model']} ({results['protocol']['name']})", header,
-             "-" * len(header)]
+    lines = [f"{results['model']} ({results['protocol']['name']})", header, "-" * len(header)]
     for action, values in rows.items():
         lines.append(f"{action:<{width}} | " + " | ".join(f"{values[str(m)]:5.2f}" for m in ms))
     for action in results["missing_actions"]:
-        lines.append(f"{action:<{width}} | " + " | ".join(f"{'-':>5}" for _ in ms)
-                     + "   (no test recordings)")
+        lines.append(
+            f"{action:<{width}} | "
+            + " | ".join(f"{'-':>5}" for _ in ms)
+            + "   (no test recordings)"
+        )
     lines.append("-" * len(header))
     average = results["average"]
     if average:
@@ -41,11 +43,18 @@ def write_results(results: dict[str, Any], folder: str | Path) -> list[Path]:
         writer = csv.writer(handle)
         writer.writerow(["model", "metric", "action", *ms])
         for action, values in results["actions"].items():
-            writer.writerow([results["model"], "euler", action,
-                             *(f"{values[str(m)]:.6f}" for m in ms)])
+            writer.writerow(
+                [results["model"], "euler", action, *(f"{values[str(m)]:.6f}" for m in ms)]
+            )
         for action in results["missing_actions"]:
             writer.writerow([results["model"], "euler", action, *([""] * len(ms))])
         if results["average"]:
-            writer.writerow([results["model"], "euler", "average",
-                             *(f"{results['average'][str(m)]:.6f}" for m in ms)])
+            writer.writerow(
+                [
+                    results["model"],
+                    "euler",
+                    "average",
+                    *(f"{results['average'][str(m)]:.6f}" for m in ms),
+                ]
+            )
     return [json_file, csv_file]

@@ -73,13 +73,14 @@ def evaluate_model(
         action: torch.from_numpy(data.test_windows(action, frames)).to(device)
         for action in data.evaluable_actions
     }
-    per_frame = evaluate_windows(euler_forecaster(model, data.normalization), windows,
-                                 data.normalization)
+    per_frame = evaluate_windows(
+        euler_forecaster(model, data.normalization), windows, data.normalization
+    )
     picked = {action: pick_ms(curve, ms) for action, curve in per_frame.items()}
     reported = [m for m in ms if m <= horizon_ms]
-    average = {
-        m: sum(p[m] for p in picked.values()) / len(picked) for m in reported
-    } if picked else {}
+    average = (
+        {m: sum(p[m] for p in picked.values()) / len(picked) for m in reported} if picked else {}
+    )
     return {
         "model": name or getattr(model, "name", type(model).__name__),
         "protocol": protocol_description(frames),

@@ -9,6 +9,8 @@ from __future__ import annotations
 import torch
 from torch import nn
 
+from motionlab.errors import ConfigError
+
 
 class RunningAverage(nn.Module):
     """Repeat the mean of the last ``frames`` observed poses (Euler angles) forever.
@@ -23,7 +25,7 @@ class RunningAverage(nn.Module):
     def __init__(self, frames: int = 2) -> None:
         super().__init__()
         if frames < 1:
-            raise ValueError(f"model.frames must be at least 1, got {frames}")
+            raise ConfigError(f"model.frames must be at least 1, got {frames}")
         self.frames = frames
 
     @property

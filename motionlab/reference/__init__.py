@@ -18,6 +18,4 @@ def published() -> dict[tuple[str, str], dict[int, float]]:
     """
     text = resources.files(__package__).joinpath("martinez2017.csv").read_text()
     rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
-    return {
-        (r["row"], r["action"]): {ms: float(r[str(ms)]) for ms in PAPER_MS} for r in rows
-    }
+    return {(r["row"], r["action"]): {ms: float(r[str(ms)]) for ms in PAPER_MS} for r in rows}

@@ -1,0 +1,11 @@
+checkpoint:
+  _target_: lightning.pytorch.callbacks.ModelCheckpoint
+  dirpath: ${hydra:runtime.output_dir}/checkpoints
+  filename: step{step:06d}
+  auto_insert_metric_name: false
+  every_n_train_steps: ${trainer.val_check_interval}  # one per evaluation ...
+  save_top_k: -1                                     # ... all kept
+  save_last: true                                    # plus last.ckpt to resume from
+lr_monitor:
+  _target_: lightning.pytorch.callbacks.LearningRateMonitor
+  logging_interval: step

@@ -1,0 +1,3 @@
+# @package model
+# Sampling-based loss: the decoder always feeds back its own prediction.
+decoding: sampling

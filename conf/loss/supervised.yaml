@@ -1,0 +1,3 @@
+# @package model
+# Supervised decoding: ground truth fed back during training (the paper's "zero noise").
+decoding: supervised

@@ -1,0 +1,8 @@
+# The paper's model: seq2seq GRU whose output adds to its input (it models velocities).
+_target_: motionlab.models.Seq2SeqGRU
+hidden_size: 1024     # the paper's single 1024-unit GRU
+num_layers: 1
+residual: true
+tied: true            # set by the weights group
+decoding: sampling    # set by the loss group
+init: tensorflow      # the official TF 1.x initialisation; `pytorch` for PyTorch's defaults

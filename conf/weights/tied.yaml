@@ -1,0 +1,3 @@
+# @package model
+# Encoder and decoder share one GRU (official "tied" architecture).
+tied: true

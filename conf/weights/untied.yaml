@@ -1,0 +1,3 @@
+# @package model
+# Separate encoder and decoder GRUs (the paper's "Untied (MA)" row).
+tied: false

@@ -1,0 +1,64 @@
+"""The endless stream of random training windows (DESIGN.md 1.5).
+
+Batch ``k`` is a pure function of ``(seed, k)``: a resumed run draws exactly the windows
+the uninterrupted run would have drawn, without saving any sampler state, and so does a
+run with any number of loader workers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from itertools import count
+
+import numpy as np
+import torch
+from torch.utils.data import IterableDataset, get_worker_info
+
+from motionlab.data.windows import SKIP_FRAMES
+from motionlab.errors import DataError
+
+
+class TrainingWindows(IterableDataset):
+    """Yields (batch_size, window_frames, columns) float32 batches for steps start, start+1...
+
+    Each window: a recording chosen uniformly (not weighted by length), then a first frame
+    uniformly in [16, n - window_frames), as the official ``get_batch`` does.
+    """
+
+    def __init__(
+        self,
+        sequences: Sequence[np.ndarray],
+        window_frames: int,
+        batch_size: int,
+        seed: int,
+        start_step: int = 0,
+    ) -> None:
+        super().__init__()
+        short = [len(s) for s in sequences if len(s) - window_frames <= SKIP_FRAMES]
+        if short or not sequences:
+            raise DataError(
+                f"every training recording needs more than {SKIP_FRAMES + window_frames} frames "
+                f"at 25 fps; {len(short)} of {len(sequences)} are shorter"
+            )
+        self.sequences = [torch.from_numpy(np.ascontiguousarray(s)) for s in sequences]
+        self.window_frames, self.batch_size = window_frames, batch_size
+        self.seed, self.start_step = seed, start_step
+
+    def batch(self, step: int) -> torch.Tensor:
+        """The batch of training step ``step`` (0-based)."""
+        rng = np.random.default_rng([self.seed, step])
+        chosen = rng.integers(0, len(self.sequences), size=self.batch_size)
+        lengths = np.array([len(self.sequences[i]) for i in chosen])
+        starts = rng.integers(SKIP_FRAMES, lengths - self.window_frames)
+        return torch.stack(
+            [
+                self.sequences[i][s : s + self.window_frames]
+                for i, s in zip(chosen, starts, strict=True)
+            ]
+        )
+
+    def __iter__(self) -> Iterator[torch.Tensor]:
+        worker = get_worker_info()
+        offset, stride = (worker.id, worker.num_workers) if worker else (0, 1)
+        for step in count(self.start_step + offset, stride):
+            yield self.batch(step)

@@ -1,0 +1,85 @@
+"""The LightningDataModule: training windows, and the protocol's test windows as validation."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import lightning as L
+import torch
+from torch.utils.data import DataLoader
+
+from motionlab.data.dataset import MotionData, load_motion_data
+from motionlab.data.h36m import FRAME_MS
+from motionlab.data.normalization import Normalization
+from motionlab.data.sampling import TrainingWindows
+from motionlab.data.windows import SOURCE_FRAMES
+
+
+class MotionDataModule(L.LightningDataModule):
+    """Serves the seeded training stream and the 8 official windows per action."""
+
+    def __init__(
+        self,
+        path: str,
+        actions: str | list[str] = "all",
+        one_hot: bool = True,
+        allow_missing: bool = False,
+        cache_dir: str | None = None,
+        horizon_ms: int = 400,
+        eval_horizon_ms: int = 1000,
+        batch_size: int = 16,
+        seed: int = 0,
+        num_workers: int = 0,
+        normalization: Normalization | None = None,
+    ) -> None:
+        super().__init__()
+        self.path, self.actions, self.one_hot = path, actions, one_hot
+        self.allow_missing, self.cache_dir = allow_missing, cache_dir
+        self.target_frames = horizon_ms // FRAME_MS
+        self.eval_frames = eval_horizon_ms // FRAME_MS
+        self.batch_size, self.seed, self.num_workers = batch_size, seed, num_workers
+        self.normalization = normalization
+        self.data: MotionData | None = None
+
+    def prepare_data(self) -> None:
+        """Fill the parse cache (reading only; nothing is written beside the data)."""
+        self.load()
+
+    def load(self) -> MotionData:
+        if self.data is None:
+            self.data = load_motion_data(
+                self.path,
+                self.actions,
+                self.one_hot,
+                self.allow_missing,
+                self.cache_dir,
+                normalization=self.normalization,
+            )
+        return self.data
+
+    def setup(self, stage: str | None = None) -> None:
+        self.load()
+
+    def train_dataloader(self) -> DataLoader:
+        # Resuming: Lightning restores the step before asking for this loader, so the stream
+        # continues with the batch of the next step.
+        start = self.trainer.global_step if self.trainer is not None else 0
+        stream = TrainingWindows(
+            list(self.load().train.values()),
+            SOURCE_FRAMES + self.target_frames,
+            self.batch_size,
+            self.seed,
+            start_step=start,
+        )
+        return DataLoader(
+            stream, batch_size=None, num_workers=self.num_workers, persistent_workers=False
+        )
+
+    def val_dataloader(self) -> DataLoader:
+        data = self.load()
+        # one batch per evaluable action: its 8 windows, observed + eval_frames future
+        items: list[dict[str, Any]] = [
+            {"action": a, "windows": torch.from_numpy(data.test_windows(a, self.eval_frames))}
+            for a in data.evaluable_actions
+        ]
+        return DataLoader(items, batch_size=None, shuffle=False)

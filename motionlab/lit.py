@@ -1,0 +1,91 @@
+"""The LightningModule: the paper's loss, optimiser and schedule, and in-training evaluation."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import lightning as L
+import torch
+from hydra.utils import instantiate
+from torch.nn import functional as F
+
+from motionlab.data.normalization import Normalization
+from motionlab.data.windows import SOURCE_FRAMES
+from motionlab.evaluation.protocol import REPORT_MS, evaluate_windows, pick_ms
+from motionlab.evaluation.runner import euler_forecaster
+
+
+class MotionForecaster(L.LightningModule):
+    """Trains a forecaster on standardised windows; scores it with the official protocol.
+
+    Everything needed to evaluate a checkpoint later (model spec, normalisation
+    statistics, actions, one-hot) is a hyperparameter, so it travels with the checkpoint.
+    """
+
+    def __init__(
+        self,
+        model: dict[str, Any],
+        input_size: int,
+        normalization: dict[str, list],
+        actions: list[str],
+        one_hot: bool,
+        lr: float = 0.005,
+        lr_decay: float = 0.95,
+        lr_decay_steps: int = 10_000,
+    ) -> None:
+        super().__init__()
+        self.save_hyperparameters()
+        self.model = instantiate(model, input_size=input_size)
+        self.normalization = Normalization.from_state_dict(normalization)
+        self._val_errors: dict[str, torch.Tensor] = {}
+
+    def forward(self, observed: torch.Tensor, future_frames: int) -> torch.Tensor:
+        return self.model(observed, future_frames)
+
+    def training_step(self, batch: torch.Tensor, batch_idx: int) -> torch.Tensor:
+        observed, targets = batch[:, :SOURCE_FRAMES], batch[:, SOURCE_FRAMES:]
+        predicted = self.model(observed, targets.shape[1], targets=targets)
+        # over every output column (label columns too, as the official loss) and step
+        loss = F.mse_loss(predicted, targets)
+        self.log("train/loss", loss, on_step=True, on_epoch=False, prog_bar=True)
+        return loss
+
+    def on_before_optimizer_step(self, optimizer: torch.optim.Optimizer) -> None:
+        """Log the global gradient norm before Lightning clips it to 5."""
+        norms = [p.grad.detach().norm() for p in self.parameters() if p.grad is not None]
+        if norms:
+            self.log("train/grad_norm", torch.stack(norms).norm(), on_step=True, on_epoch=False)
+
+    def validation_step(self, batch: dict[str, Any], batch_idx: int) -> None:
+        """One action's 8 official windows, always forecast from the model's own output."""
+        forecast = euler_forecaster(self.model, self.normalization)
+        self._val_errors.update(
+            evaluate_windows(forecast, {batch["action"]: batch["windows"]}, self.normalization)
+        )
+
+    def on_validation_epoch_end(self) -> None:
+        if not self._val_errors:
+            return
+        picked = {a: pick_ms(curve) for a, curve in self._val_errors.items()}
+        metrics = {
+            f"val/{action}/{ms}ms": value for action, p in picked.items() for ms, value in p.items()
+        }
+        for ms in REPORT_MS:
+            values = [p[ms] for p in picked.values() if ms in p]
+            if values:
+                metrics[f"val/average/{ms}ms"] = sum(values) / len(values)
+        self.log_dict(metrics, on_step=False, on_epoch=True)
+        if "val/average/400ms" in metrics:
+            self.log("val_avg_400ms", metrics["val/average/400ms"], prog_bar=True)
+        self._val_errors = {}
+
+    def configure_optimizers(self) -> dict[str, Any]:
+        """Plain SGD; the rate times 0.95 every 10k steps (official schedule)."""
+        optimizer = torch.optim.SGD(self.parameters(), lr=self.hparams.lr)
+        scheduler = torch.optim.lr_scheduler.StepLR(
+            optimizer, step_size=self.hparams.lr_decay_steps, gamma=self.hparams.lr_decay
+        )
+        return {
+            "optimizer": optimizer,
+            "lr_scheduler": {"scheduler": scheduler, "interval": "step", "frequency": 1},
+        }

@@ -1,0 +1,183 @@
+"""The paper's sequence-to-sequence GRU (Martinez et al. 2017, section 4).
+
+An encoder GRU reads the observed frames; a decoder GRU, started from the encoder's state
+and the last observed frame, emits one frame per step through a linear layer. Options:
+a residual connection (the network then models velocities), tied or untied encoder and
+decoder weights, and sampling-based (feed back own predictions, gradients flowing through
+them) or supervised (feed ground truth) decoding.
+
+The cell is the TensorFlow 1.x GRU the official code used: the reset gate multiplies the
+state *before* the candidate's matrix product, and gates use one Glorot-uniform kernel
+over the concatenated [input; state]. Its initialisation decides which numbers come out
+(DESIGN.md 1.7), so it is the default; ``init="pytorch"`` gives PyTorch's defaults.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import torch
+from torch import nn
+
+from motionlab.errors import ConfigError
+
+Init = Literal["tensorflow", "pytorch"]
+Decoding = Literal["sampling", "supervised"]
+
+#: Output layer weights and bias are uniform in this +- range in the official code.
+OUTPUT_INIT_RANGE = 0.04
+
+
+class TFGRUCell(nn.Module):
+    """GRU cell in the TensorFlow formulation: h' = u*h + (1-u)*tanh(W[x; r*h] + b).
+
+    Kernels are stored split into their input and state rows, so the input part of many
+    steps can be computed in one matrix product (see :meth:`project_inputs`).
+    """
+
+    def __init__(self, input_size: int, hidden_size: int, init: Init = "tensorflow") -> None:
+        super().__init__()
+        self.input_size, self.hidden_size = input_size, hidden_size
+        # [reset | update | candidate] columns for the input rows
+        self.input_kernel = nn.Parameter(torch.empty(input_size, 3 * hidden_size))
+        self.gate_state_kernel = nn.Parameter(torch.empty(hidden_size, 2 * hidden_size))
+        self.candidate_state_kernel = nn.Parameter(torch.empty(hidden_size, hidden_size))
+        self.bias = nn.Parameter(torch.empty(3 * hidden_size))
+        self.reset_parameters(init)
+
+    @torch.no_grad()
+    def reset_parameters(self, init: Init = "tensorflow") -> None:
+        h = self.hidden_size
+        if init == "tensorflow":
+            # Glorot-uniform over the full [in + H, 2H] gate and [in + H, H] candidate kernels
+            fan_in = self.input_size + h
+            gate_bound = math.sqrt(6.0 / (fan_in + 2 * h))
+            candidate_bound = math.sqrt(6.0 / (fan_in + h))
+            self.input_kernel[:, : 2 * h].uniform_(-gate_bound, gate_bound)
+            self.gate_state_kernel.uniform_(-gate_bound, gate_bound)
+            self.input_kernel[:, 2 * h :].uniform_(-candidate_bound, candidate_bound)
+            self.candidate_state_kernel.uniform_(-candidate_bound, candidate_bound)
+            self.bias[: 2 * h].fill_(1.0)
+            self.bias[2 * h :].zero_()
+        elif init == "pytorch":
+            bound = 1.0 / math.sqrt(h)
+            for p in self.parameters():
+                p.uniform_(-bound, bound)
+        else:
+            raise ConfigError(f"model.init must be 'tensorflow' or 'pytorch', got {init!r}")
+
+    def project_inputs(self, inputs: torch.Tensor) -> torch.Tensor:
+        """(..., in) -> (..., 3H): the input part of every gate, biases included."""
+        return torch.addmm(
+            self.bias, inputs.reshape(-1, self.input_size), self.input_kernel
+        ).reshape(*inputs.shape[:-1], 3 * self.hidden_size)
+
+    def step(self, projected: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
+        """One step from pre-projected inputs (B, 3H) and the state (B, H)."""
+        h = self.hidden_size
+        gates = torch.sigmoid(projected[:, : 2 * h] + state @ self.gate_state_kernel)
+        reset, update = gates[:, :h], gates[:, h:]
+        candidate = torch.tanh(
+            projected[:, 2 * h :] + (reset * state) @ self.candidate_state_kernel
+        )
+        return update * state + (1 - update) * candidate
+
+    def forward(self, inputs: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
+        return self.step(self.project_inputs(inputs), state)
+
+
+class StackedGRU(nn.Module):
+    """``num_layers`` TF-style GRU cells, each reading the state of the one below."""
+
+    def __init__(self, input_size: int, hidden_size: int, num_layers: int, init: Init) -> None:
+        super().__init__()
+        self.cells = nn.ModuleList(
+            TFGRUCell(input_size if i == 0 else hidden_size, hidden_size, init)
+            for i in range(num_layers)
+        )
+
+    def run(self, inputs: torch.Tensor, states: list[torch.Tensor]) -> list[torch.Tensor]:
+        """Consume a (B, T, in) sequence; the first layer's inputs projected in one product."""
+        projected = self.cells[0].project_inputs(inputs)
+        for t in range(inputs.shape[1]):
+            states = self._step_projected(projected[:, t], states)
+        return states
+
+    def _step_projected(
+        self, projected: torch.Tensor, states: list[torch.Tensor]
+    ) -> list[torch.Tensor]:
+        new = [self.cells[0].step(projected, states[0])]
+        for cell, state in zip(self.cells[1:], states[1:], strict=True):
+            new.append(cell(new[-1], state))
+        return new
+
+    def forward(self, inputs: torch.Tensor, states: list[torch.Tensor]) -> list[torch.Tensor]:
+        """One step for (B, in) inputs."""
+        return self._step_projected(self.cells[0].project_inputs(inputs), states)
+
+
+class Seq2SeqGRU(nn.Module):
+    """Encoder-decoder GRU forecasting standardised frames (label columns included)."""
+
+    #: reads and writes standardised exp-map frames (see ``motionlab.evaluation.runner``)
+    space = "normalized"
+
+    def __init__(
+        self,
+        input_size: int,
+        hidden_size: int = 1024,
+        num_layers: int = 1,
+        residual: bool = True,
+        tied: bool = True,
+        decoding: Decoding = "sampling",
+        init: Init = "tensorflow",
+    ) -> None:
+        super().__init__()
+        if decoding not in ("sampling", "supervised"):
+            raise ConfigError(
+                f"model.decoding must be 'sampling' or 'supervised', got {decoding!r}"
+            )
+        self.input_size, self.hidden_size, self.num_layers = input_size, hidden_size, num_layers
+        self.residual, self.tied, self.decoding = residual, tied, decoding
+        self.decoder = StackedGRU(input_size, hidden_size, num_layers, init)
+        self.encoder = (
+            self.decoder if tied else StackedGRU(input_size, hidden_size, num_layers, init)
+        )
+        self.output = nn.Linear(hidden_size, input_size)
+        if init == "tensorflow":
+            nn.init.uniform_(self.output.weight, -OUTPUT_INIT_RANGE, OUTPUT_INIT_RANGE)
+            nn.init.uniform_(self.output.bias, -OUTPUT_INIT_RANGE, OUTPUT_INIT_RANGE)
+
+    @property
+    def name(self) -> str:
+        return "residual" if self.residual else "seq2seq"
+
+    def initial_states(self, batch: int, like: torch.Tensor) -> list[torch.Tensor]:
+        return [like.new_zeros(batch, self.hidden_size) for _ in range(self.num_layers)]
+
+    def forward(
+        self,
+        observed: torch.Tensor,
+        future_frames: int,
+        targets: torch.Tensor | None = None,
+    ) -> torch.Tensor:
+        """(B, S, C) observed frames -> (B, future_frames, C) predicted frames.
+
+        The encoder reads frames 0..S-2; the decoder starts from frame S-1. With
+        ``decoding="supervised"`` and ``targets`` given (training), each decoder step
+        after the first reads the ground-truth previous frame; otherwise it reads its own
+        previous prediction, without detaching it.
+        """
+        states = self.encoder.run(observed[:, :-1], self.initial_states(len(observed), observed))
+        teacher = targets if self.decoding == "supervised" and targets is not None else None
+        frame = observed[:, -1]
+        outputs = []
+        for t in range(future_frames):
+            states = self.decoder(frame, states)
+            prediction = self.output(states[-1])
+            if self.residual:
+                prediction = prediction + frame
+            outputs.append(prediction)
+            frame = teacher[:, t] if teacher is not None else prediction
+        return torch.stack(outputs, dim=1)
