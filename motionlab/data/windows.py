@@ -29,8 +29,8 @@ def srnn_window_starts(
     for subaction, length in lengths.items():
         if length - SOURCE_FRAMES - MAX_FUTURE_FRAMES <= SKIP_FRAMES:
             raise DataError(
-                f"test recording S5 subaction {subaction} has {length} frames at 25 fps; the protocol needs "
-                f"more than {SKIP_FRAMES + SOURCE_FRAMES + MAX_FUTURE_FRAMES}"
+                f"test recording S5 subaction {subaction} has {length} frames at 25 fps; "
+                f"the protocol needs more than {SKIP_FRAMES + SOURCE_FRAMES + MAX_FUTURE_FRAMES}"
             )
     rng = np.random.RandomState(seed)
     starts = []
