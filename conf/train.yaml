@@ -21,6 +21,7 @@ defaults:
   - hydra: default
   - optional experiment: null
 
+row: null             # the paper's row this run reproduces (set by experiment=...; used by report)
 seed: 0               # model initialisation and the training-window stream
 batch_size: 16        # the paper's
 eval_horizon_ms: 1000 # in-training and final evaluation forecast 1 s (80..1000 ms reported)

@@ -34,13 +34,17 @@ def actions_of(cfg: DictConfig) -> str | list[str]:
 
 
 def data_from_config(
-    cfg: DictConfig, normalization: Normalization | None = None, with_train: bool = True
+    cfg: DictConfig,
+    normalization: Normalization | None = None,
+    with_train: bool = True,
+    actions: str | list[str] | None = None,
+    one_hot: bool | None = None,
 ) -> MotionData:
-    """Load the data a ``data=...`` config group describes."""
+    """Load the data a ``data=...`` config group describes (``actions``/``one_hot`` win)."""
     return load_motion_data(
         path=data_path(cfg),
-        actions=actions_of(cfg),
-        one_hot=bool(cfg.one_hot),
+        actions=actions if actions is not None else actions_of(cfg),
+        one_hot=bool(cfg.one_hot if one_hot is None else one_hot),
         allow_missing=bool(cfg.allow_missing),
         cache_dir=to_absolute_path(str(cfg.cache_dir)) if cfg.cache_dir else None,
         normalization=normalization,

@@ -2,6 +2,7 @@
 
     python -m motionlab.evaluate model=zero_velocity
     python -m motionlab.evaluate model=running_average model.frames=4
+    python -m motionlab.evaluate ckpt=outputs/train/<date>/<time>/checkpoints/last.ckpt
     python -m motionlab.evaluate model=zero_velocity data.path=../shared/data/h3.6m.zip \
         data.allow_missing=true
 
@@ -14,25 +15,44 @@ from pathlib import Path
 from typing import Any
 
 import hydra
-from hydra.core.hydra_config import HydraConfig
-from hydra.utils import instantiate
+from hydra.utils import instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.config import data_from_config, friendly_errors
 from motionlab.errors import ConfigError
 from motionlab.evaluation.results import format_table, write_results
 from motionlab.evaluation.runner import evaluate_model
+from motionlab.lit import MotionForecaster
 
 
 def evaluate(cfg: DictConfig) -> dict[str, Any]:
-    """Build the model and data that ``cfg`` names, evaluate, and return the results."""
+    """Build the model and data that ``cfg`` names, evaluate, and return the results.
+
+    A checkpoint brings its own model, statistics, actions and one-hot setting, so only
+    the test subject's recordings are read.
+    """
     if cfg.ckpt:
-        raise ConfigError("evaluating checkpoints needs the training module (not built yet)")
-    model = instantiate(cfg.model).to(cfg.device)
-    data = data_from_config(cfg.data)
-    results = evaluate_model(model, data, horizon_ms=int(cfg.horizon_ms))
+        module = load_checkpoint(to_absolute_path(str(cfg.ckpt)), cfg.device)
+        data = data_from_config(
+            cfg.data,
+            normalization=module.normalization,
+            with_train=False,
+            actions=module.hparams.actions,
+            one_hot=module.hparams.one_hot,
+        )
+        model, name = module.model, f"{module.model.name} ({Path(str(cfg.ckpt)).name})"
+    else:
+        model, name = instantiate(cfg.model).to(cfg.device), None
+        data = data_from_config(cfg.data)
+    results = evaluate_model(model, data, horizon_ms=int(cfg.horizon_ms), name=name)
     results["config"] = OmegaConf.to_container(cfg, resolve=True)
     return results
+
+
+def load_checkpoint(path: str, device: str) -> MotionForecaster:
+    if not Path(path).is_file():
+        raise ConfigError(f"ckpt={path}: no such checkpoint file")
+    return MotionForecaster.load_from_checkpoint(path, map_location=device).eval()
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")
@@ -40,7 +60,7 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
 def main(cfg: DictConfig) -> None:
     results = evaluate(cfg)
     print(format_table(results))
-    files = write_results(results, HydraConfig.get().runtime.output_dir)
+    files = write_results(results, cfg.paths.run_dir)
     print("wrote " + ", ".join(str(Path(f)) for f in files))
 
 

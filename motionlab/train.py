@@ -20,12 +20,11 @@ from typing import Any
 
 import hydra
 import lightning as L
-from hydra.core.hydra_config import HydraConfig
-from hydra.utils import instantiate, to_absolute_path
+from hydra.utils import get_class, instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.checkpoint_io import AtomicCheckpointIO
-from motionlab.config import actions_of, data_path, friendly_errors
+from motionlab.config import actions_of, data_from_config, data_path, friendly_errors
 from motionlab.datamodule import MotionDataModule
 from motionlab.evaluation.results import format_table, write_results
 from motionlab.evaluation.runner import evaluate_model
@@ -59,8 +58,17 @@ def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
 
 
 def train(cfg: DictConfig) -> dict[str, Any]:
-    """Fit, then evaluate the final weights; returns the results (also written to disk)."""
+    """Fit, then evaluate the final weights; returns the results (also written to disk).
+
+    Models with nothing to learn (the baselines) are evaluated straight away, so a sweep
+    over every row of a table needs no special case.
+    """
     L.seed_everything(int(cfg.seed), workers=True)
+    if not getattr(get_class(cfg.model._target_), "trainable", True):
+        results = evaluate_model(
+            instantiate(cfg.model), data_from_config(cfg.data), horizon_ms=int(cfg.eval_horizon_ms)
+        )
+        return _describe(results, cfg, step=0, checkpoint=None)
     datamodule, module = build(cfg)
     callbacks = [instantiate(c) for c in cfg.callbacks.values()]
     trainer: L.Trainer = instantiate(
@@ -74,15 +82,27 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     results = evaluate_model(
         module.model.to(module.device), datamodule.load(), horizon_ms=int(cfg.eval_horizon_ms)
     )
+    return _describe(results, cfg, step=trainer.global_step, checkpoint="final")
+
+
+def _describe(
+    results: dict[str, Any], cfg: DictConfig, step: int, checkpoint: str | None
+) -> dict[str, Any]:
+    """Add what the report needs to group runs: row, action trained on, seed, config."""
     results["model"] = _run_name(cfg)
-    results["step"] = trainer.global_step
-    results["checkpoint"] = "final"
+    results["row"] = cfg.row
+    results["trained_on"] = actions_of(cfg.data)
+    results["seed"] = int(cfg.seed)
+    results["step"] = step
+    results["checkpoint"] = checkpoint
     results["config"] = OmegaConf.to_container(cfg, resolve=True)
     return results
 
 
 def _run_name(cfg: DictConfig) -> str:
     model = cfg.model
+    if "residual" not in model:  # a baseline
+        return get_class(model._target_)(**{k: v for k, v in model.items() if k != "_target_"}).name
     parts = ["residual" if model.residual else "seq2seq"]
     parts.append("tied" if model.tied else "untied")
     parts.append(model.decoding)
@@ -94,7 +114,7 @@ def _run_name(cfg: DictConfig) -> str:
 def main(cfg: DictConfig) -> None:
     results = train(cfg)
     print(format_table(results))
-    files = write_results(results, HydraConfig.get().runtime.output_dir)
+    files = write_results(results, cfg.paths.run_dir)
     print("wrote " + ", ".join(str(Path(f)) for f in files))
 
 

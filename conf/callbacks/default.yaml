@@ -1,6 +1,6 @@
 checkpoint:
   _target_: lightning.pytorch.callbacks.ModelCheckpoint
-  dirpath: ${hydra:runtime.output_dir}/checkpoints
+  dirpath: ${paths.run_dir}/checkpoints
   filename: step{step:06d}
   auto_insert_metric_name: false
   every_n_train_steps: ${trainer.val_check_interval}  # one per evaluation ...

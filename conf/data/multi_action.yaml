@@ -4,3 +4,4 @@ actions: all
 one_hot: true          # supervised multi-action: append the action label; false = unsupervised
 allow_missing: false   # true: skip absent recordings with one warning, list unevaluable actions
 cache_dir: null        # parsed-array cache; null = $MOTIONLAB_CACHE or ~/.cache/motionlab
+synthetic: false       # true: generated sequences in the release format instead (see data=synthetic)

@@ -5,4 +5,4 @@ defaults:
 
 action: walking
 actions: ${.action}
-one_hot: false
+one_hot: true  # as the official single-action commands: a one-column label, always 1

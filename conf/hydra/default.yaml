@@ -9,4 +9,5 @@ job:
   chdir: false  # relative data.path and ckpt paths stay relative to where you launched
   config:
     override_dirname:
-      exclude_keys: [data.path, data.allow_missing, data.cache_dir, ckpt]
+      exclude_keys: [data.path, data.allow_missing, data.cache_dir, ckpt, ckpt_path,
+                     paths.output_dir, paths.run_dir, hydra.searchpath]

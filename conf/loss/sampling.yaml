@@ -1,3 +1,2 @@
-# @package model
 # Sampling-based loss: the decoder always feeds back its own prediction.
 decoding: sampling

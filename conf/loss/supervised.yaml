@@ -1,3 +1,2 @@
-# @package model
 # Supervised decoding: ground truth fed back during training (the paper's "zero noise").
 decoding: supervised

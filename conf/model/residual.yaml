@@ -3,6 +3,6 @@ _target_: motionlab.models.Seq2SeqGRU
 hidden_size: 1024     # the paper's single 1024-unit GRU
 num_layers: 1
 residual: true
-tied: true            # set by the weights group
-decoding: sampling    # set by the loss group
+tied: ${weights.tied}   # weights=tied|untied
+decoding: ${loss.decoding}  # loss=sampling|supervised
 init: tensorflow      # the official TF 1.x initialisation; `pytorch` for PyTorch's defaults

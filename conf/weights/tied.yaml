@@ -1,3 +1,2 @@
-# @package model
 # Encoder and decoder share one GRU (official "tied" architecture).
 tied: true

@@ -1,3 +1,2 @@
-# @package model
 # Separate encoder and decoder GRUs (the paper's "Untied (MA)" row).
 tied: false

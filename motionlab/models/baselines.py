@@ -21,6 +21,8 @@ class RunningAverage(nn.Module):
 
     #: Baselines read and write Euler-angle poses rather than standardised exp-maps.
     space = "euler"
+    #: Nothing to learn: ``motionlab.train`` evaluates it directly.
+    trainable = False
 
     def __init__(self, frames: int = 2) -> None:
         super().__init__()

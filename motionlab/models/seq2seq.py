@@ -21,6 +21,7 @@ import torch
 from torch import nn
 
 from motionlab.errors import ConfigError
+from motionlab.models.deferred import RecurrentProduct
 
 Init = Literal["tensorflow", "pytorch"]
 Decoding = Literal["sampling", "supervised"]
@@ -73,18 +74,34 @@ class TFGRUCell(nn.Module):
             self.bias, inputs.reshape(-1, self.input_size), self.input_kernel
         ).reshape(*inputs.shape[:-1], 3 * self.hidden_size)
 
-    def step(self, projected: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
+    def step(
+        self,
+        projected: torch.Tensor,
+        state: torch.Tensor,
+        products: CellProducts | None = None,
+    ) -> torch.Tensor:
         """One step from pre-projected inputs (B, 3H) and the state (B, H)."""
         h = self.hidden_size
-        gates = torch.sigmoid(projected[:, : 2 * h] + state @ self.gate_state_kernel)
+        products = products or CellProducts(self, deferred=False)
+        gates = torch.sigmoid(projected[:, : 2 * h] + products.gates(state))
         reset, update = gates[:, :h], gates[:, h:]
-        candidate = torch.tanh(
-            projected[:, 2 * h :] + (reset * state) @ self.candidate_state_kernel
-        )
+        candidate = torch.tanh(projected[:, 2 * h :] + products.candidate(reset * state))
         return update * state + (1 - update) * candidate
 
     def forward(self, inputs: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
         return self.step(self.project_inputs(inputs), state)
+
+
+class CellProducts:
+    """The two state products of a cell over one sequence (weight gradients deferred)."""
+
+    def __init__(self, cell: TFGRUCell, deferred: bool = True) -> None:
+        if deferred:
+            self.gates = RecurrentProduct(cell.gate_state_kernel)
+            self.candidate = RecurrentProduct(cell.candidate_state_kernel)
+        else:
+            self.gates = cell.gate_state_kernel.__rmatmul__
+            self.candidate = cell.candidate_state_kernel.__rmatmul__
 
 
 class StackedGRU(nn.Module):
@@ -97,24 +114,32 @@ class StackedGRU(nn.Module):
             for i in range(num_layers)
         )
 
-    def run(self, inputs: torch.Tensor, states: list[torch.Tensor]) -> list[torch.Tensor]:
+    def products(self) -> list[CellProducts]:
+        """Per-sequence state products; share them between all steps of a forward pass."""
+        return [CellProducts(cell) for cell in self.cells]
+
+    def run(
+        self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
+    ) -> list[torch.Tensor]:
         """Consume a (B, T, in) sequence; the first layer's inputs projected in one product."""
         projected = self.cells[0].project_inputs(inputs)
         for t in range(inputs.shape[1]):
-            states = self._step_projected(projected[:, t], states)
+            states = self._step_projected(projected[:, t], states, products)
         return states
 
     def _step_projected(
-        self, projected: torch.Tensor, states: list[torch.Tensor]
+        self, projected: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
     ) -> list[torch.Tensor]:
-        new = [self.cells[0].step(projected, states[0])]
-        for cell, state in zip(self.cells[1:], states[1:], strict=True):
-            new.append(cell(new[-1], state))
+        new = [self.cells[0].step(projected, states[0], products[0])]
+        for cell, state, product in zip(self.cells[1:], states[1:], products[1:], strict=True):
+            new.append(cell.step(cell.project_inputs(new[-1]), state, product))
         return new
 
-    def forward(self, inputs: torch.Tensor, states: list[torch.Tensor]) -> list[torch.Tensor]:
+    def forward(
+        self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
+    ) -> list[torch.Tensor]:
         """One step for (B, in) inputs."""
-        return self._step_projected(self.cells[0].project_inputs(inputs), states)
+        return self._step_projected(self.cells[0].project_inputs(inputs), states, products)
 
 
 class Seq2SeqGRU(nn.Module):
@@ -169,12 +194,16 @@ class Seq2SeqGRU(nn.Module):
         after the first reads the ground-truth previous frame; otherwise it reads its own
         previous prediction, without detaching it.
         """
-        states = self.encoder.run(observed[:, :-1], self.initial_states(len(observed), observed))
+        decoder_products = self.decoder.products()
+        encoder_products = decoder_products if self.tied else self.encoder.products()
+        states = self.encoder.run(
+            observed[:, :-1], self.initial_states(len(observed), observed), encoder_products
+        )
         teacher = targets if self.decoding == "supervised" and targets is not None else None
         frame = observed[:, -1]
         outputs = []
         for t in range(future_frames):
-            states = self.decoder(frame, states)
+            states = self.decoder(frame, states, decoder_products)
             prediction = self.output(states[-1])
             if self.residual:
                 prediction = prediction + frame

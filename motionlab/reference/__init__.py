@@ -19,3 +19,18 @@ def published() -> dict[tuple[str, str], dict[int, float]]:
     text = resources.files(__package__).joinpath("martinez2017.csv").read_text()
     rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
     return {(r["row"], r["action"]): {ms: float(r[str(ms)]) for ms in PAPER_MS} for r in rows}
+
+
+@cache
+def table_layout() -> dict[str, tuple[tuple[str, ...], tuple[str, ...]]]:
+    """{"Table 1": (rows, actions), ...} in the order the paper prints them."""
+    text = resources.files(__package__).joinpath("martinez2017.csv").read_text()
+    rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
+    layout: dict[str, tuple[list[str], list[str]]] = {}
+    for r in rows:
+        names, actions = layout.setdefault(f"Table {r['table']}", ([], []))
+        if r["row"] not in names:
+            names.append(r["row"])
+        if r["action"] not in actions:
+            actions.append(r["action"])
+    return {table: (tuple(n), tuple(a)) for table, (n, a) in layout.items()}

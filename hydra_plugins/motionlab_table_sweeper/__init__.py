@@ -1,0 +1,1 @@
+"""Hydra sweeper that expands a paper table into its jobs (found by Hydra's plugin scan)."""

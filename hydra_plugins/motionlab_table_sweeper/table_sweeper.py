@@ -1,0 +1,91 @@
+"""A Hydra sweeper for the paper's tables: rows x (actions, for single-action rows) x seeds.
+
+Hydra's basic sweeper can only take Cartesian products, which would train every
+multi-action row once per action. This sweeper builds the table's job list instead and
+then behaves exactly like the basic sweeper (same launchers, same sweep folders, and any
+command-line sweep such as ``optim.lr=0.005,0.05`` multiplies the table's jobs).
+"""
+
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional  # real types: OmegaConf reads the dataclass
+
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+from hydra.core.config_store import ConfigStore
+from hydra.core.override_parser.types import Override
+from hydra.errors import HydraException
+
+
+@dataclass
+class TableSweeperConf:
+    _target_: str = "hydra_plugins.motionlab_table_sweeper.table_sweeper.TableSweeper"
+    max_batch_size: Optional[int] = None  # noqa: UP045
+    params: Optional[Dict[str, str]] = None  # noqa: UP006, UP045
+    #: experiment preset -> actions to train one model each on; null: one job for all actions
+    rows: Dict[str, Any] = field(default_factory=dict)  # noqa: UP006
+    #: how many seeds (0, 1, ...) each trained row is run with
+    seeds: int = 1
+    #: rows that are deterministic (nothing trained): run once, whatever ``seeds`` says
+    unseeded: List[str] = field(  # noqa: UP006
+        default_factory=lambda: ["zero_velocity", "running_average_2", "running_average_4"]
+    )
+    #: restrict single-action rows to these actions (e.g. [walking] for a quick check)
+    only_actions: Optional[List[str]] = None  # noqa: UP006, UP045
+
+
+ConfigStore.instance().store(group="hydra/sweeper", name="table", node=TableSweeperConf)
+
+
+def table_jobs(
+    rows: dict[str, Any], seeds: int, unseeded: list[str], only_actions: list[str] | None
+) -> list[list[str]]:
+    """The override list of every job of the table, rows in the order given."""
+    if seeds < 1:
+        raise HydraException(f"hydra.sweeper.seeds must be at least 1, got {seeds}")
+    jobs = []
+    for row, actions in rows.items():
+        per_action = (
+            [None]
+            if actions is None
+            else [a for a in actions if only_actions is None or a in only_actions]
+        )
+        for action in per_action:
+            for seed in range(1 if row in unseeded else seeds):
+                job = [f"experiment={row}"]
+                if action is not None:
+                    job.append(f"data.action={action}")
+                if row not in unseeded:
+                    job.append(f"seed={seed}")
+                jobs.append(job)
+    return jobs
+
+
+class TableSweeper(BasicSweeper):
+    """The basic sweeper, with the table's jobs as the first factor of the product."""
+
+    def __init__(
+        self,
+        max_batch_size: int | None = None,
+        params: dict[str, str] | None = None,
+        rows: dict[str, Any] | None = None,
+        seeds: int = 1,
+        unseeded: list[str] | None = None,
+        only_actions: list[str] | None = None,
+    ) -> None:
+        super().__init__(max_batch_size=max_batch_size, params=params)
+        self.jobs = table_jobs(
+            dict(rows or {}),
+            seeds,
+            list(unseeded or []),
+            None if only_actions is None else list(only_actions),
+        )
+
+    def split_arguments(  # type: ignore[override]
+        self, overrides: list[Override], max_batch_size: int | None
+    ) -> list[list[list[str]]]:
+        """Table jobs x the command line's own product, in batches."""
+        [others] = BasicSweeper.split_arguments(overrides, None)
+        combined = [job + rest for job in self.jobs for rest in others]
+        if not combined:
+            raise HydraException("the table has no jobs: check hydra.sweeper.rows/only_actions")
+        size = len(combined) if max_batch_size in (None, -1) else max_batch_size
+        return [combined[i : i + size] for i in range(0, len(combined), size)]

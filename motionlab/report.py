@@ -1,0 +1,225 @@
+"""Gather finished runs into the paper's tables, with the published numbers beside ours.
+
+    python -m motionlab.report outputs/multirun/<date>/<time>      # a sweep
+    python -m motionlab.report outputs                              # everything run so far
+
+Writes report.md, report.csv and figure3.png (error vs time) into the folder (or --out)
+and prints the tables. Several seeds of a row give mean +- std; a row or action that was
+not run (or could not be evaluated) shows as missing, never dropped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import logging
+import statistics
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from motionlab.plots import plot_error_curves
+from motionlab.reference import PAPER_MS, published, table_layout
+
+log = logging.getLogger(__name__)
+
+FIGURE_ACTIONS = ("walking", "eating", "smoking", "discussion")
+#: Paper rows of runs made without an experiment preset (e.g. ``motionlab.evaluate``).
+ROW_OF_MODEL = {
+    "zero_velocity": "Zero-velocity",
+    "running_average_2": "Running avg. 2",
+    "running_average_4": "Running avg. 4",
+}
+MISSING = "—"
+
+
+@dataclass
+class Cell:
+    """Our values for one (row, action) over seeds: {ms: [value per run]}."""
+
+    values: dict[int, list[float]] = field(default_factory=lambda: defaultdict(list))
+    curves: list[list[float]] = field(default_factory=list)
+
+    def mean(self, ms: int) -> float | None:
+        runs = self.values.get(ms)
+        return statistics.fmean(runs) if runs else None
+
+    def std(self, ms: int) -> float | None:
+        runs = self.values.get(ms)
+        return statistics.stdev(runs) if runs and len(runs) > 1 else None
+
+    def runs(self, ms: int) -> int:
+        return len(self.values.get(ms, []))
+
+
+def find_results(folder: Path) -> list[dict[str, Any]]:
+    """Every readable results.json below ``folder`` (a broken one is skipped, with a warning)."""
+    found = []
+    for file in sorted(folder.rglob("results.json")):
+        try:
+            results = json.loads(file.read_text())
+        except (OSError, json.JSONDecodeError) as err:
+            log.warning("skipping %s: %s", file, err)
+            continue
+        results["_file"] = str(file)
+        found.append(results)
+    return found
+
+
+def gather(runs: list[dict[str, Any]]) -> dict[tuple[str, str], Cell]:
+    """Group per-action errors by (row, action); a single-action run counts only for its own."""
+    cells: dict[tuple[str, str], Cell] = defaultdict(Cell)
+    for results in runs:
+        row = results.get("row") or ROW_OF_MODEL.get(results["model"], results["model"])
+        trained_on = results.get("trained_on", "all")
+        for action, values in results["actions"].items():
+            if isinstance(trained_on, str) and trained_on not in ("all", action):
+                continue
+            cell = cells[(row, action)]
+            for ms, value in values.items():
+                cell.values[int(ms)].append(float(value))
+            if action in results.get("per_frame", {}):
+                cell.curves.append(results["per_frame"][action])
+    return cells
+
+
+def average_cell(
+    cells: dict[tuple[str, str], Cell], row: str, actions: tuple[str, ...]
+) -> tuple[Cell, int]:
+    """Our average over the actions we have numbers for, and how many those are."""
+    have = [cells[(row, a)] for a in actions if (row, a) in cells]
+    average = Cell()
+    for ms in PAPER_MS:
+        means = [c.mean(ms) for c in have if c.mean(ms) is not None]
+        if means:
+            average.values[ms] = [statistics.fmean(means)]
+    return average, len(have)
+
+
+def _fmt(cell: Cell | None, ms: int) -> str:
+    if cell is None or cell.mean(ms) is None:
+        return MISSING
+    std = cell.std(ms)
+    return f"{cell.mean(ms):.2f}" + (f" ± {std:.2f}" if std is not None else "")
+
+
+def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
+    """The markdown report and the CSV rows (long format)."""
+    cells = gather(runs)
+    paper = published()
+    our_rows = sorted({row for row, _ in cells})
+    lines = [
+        "# motionlab report",
+        "",
+        f"{len(runs)} runs. Ours: mean Euler-angle error of the final checkpoint (mean ± std "
+        "over seeds where several); paper: Martinez et al. 2017 as printed; "
+        f"diff = ours - paper; {MISSING} = not run or not evaluable.",
+        "",
+    ]
+    csv_rows = [["table", "row", "action", "ms", "ours", "ours_std", "runs", "paper", "diff"]]
+    for table, (rows, actions) in table_layout().items():
+        extra = [r for r in our_rows if r not in rows and table == "Table 1"]
+        for action in actions:
+            lines += [f"## {table} — {action}", ""]
+            header = [
+                "row",
+                *(f"ours {m}" for m in PAPER_MS),
+                *(f"paper {m}" for m in PAPER_MS),
+                *(f"diff {m}" for m in PAPER_MS),
+            ]
+            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            for row in [*rows, *extra]:
+                if action == "average":
+                    ours, count = average_cell(
+                        cells, row, tuple(a for a in actions if a != "average")
+                    )
+                    label = f"{row} ({count} of {len(actions) - 1} actions)" if count else row
+                else:
+                    ours, label = cells.get((row, action)), row
+                theirs = paper.get((row, action))
+                diffs = []
+                for ms in PAPER_MS:
+                    mine = ours.mean(ms) if ours is not None else None
+                    pub = theirs[ms] if theirs else None
+                    diffs.append(MISSING if mine is None or pub is None else f"{mine - pub:+.2f}")
+                    csv_rows.append(
+                        [
+                            table,
+                            row,
+                            action,
+                            str(ms),
+                            "" if mine is None else f"{mine:.4f}",
+                            "" if ours is None or ours.std(ms) is None else f"{ours.std(ms):.4f}",
+                            str(ours.runs(ms) if ours is not None else 0),
+                            "" if pub is None else f"{pub:.2f}",
+                            "" if mine is None or pub is None else f"{mine - pub:.4f}",
+                        ]
+                    )
+                published_cells = [f"{theirs[ms]:.2f}" if theirs else MISSING for ms in PAPER_MS]
+                lines.append(
+                    "| "
+                    + " | ".join(
+                        [label, *(_fmt(ours, m) for m in PAPER_MS), *published_cells, *diffs]
+                    )
+                    + " |"
+                )
+            lines.append("")
+        if table == "Table 2":
+            lines += [
+                "The paper's Table 2 zero-velocity row is not what the official protocol "
+                "computes (its greeting and phoning cells are identical); ours is the "
+                "protocol's.",
+                "",
+            ]
+    return "\n".join(lines), csv_rows
+
+
+def curves_by_row(runs: list[dict[str, Any]]) -> dict[str, dict[str, list[float]]]:
+    """Mean per-frame curve over seeds for each (row, action), for the figure."""
+    curves: dict[str, dict[str, list[float]]] = defaultdict(dict)
+    for (row, action), cell in gather(runs).items():
+        if cell.curves:
+            length = min(len(c) for c in cell.curves)
+            curves[row][action] = [
+                statistics.fmean(c[k] for c in cell.curves) for k in range(length)
+            ]
+    return curves
+
+
+def write_report(folder: Path, out: Path | None = None) -> list[Path]:
+    runs = find_results(folder)
+    if not runs:
+        raise SystemExit(
+            f"error: no results.json below {folder}: run an evaluation or a sweep first"
+        )
+    out = out or folder
+    out.mkdir(parents=True, exist_ok=True)
+    markdown, csv_rows = build_report(runs)
+    print(markdown)
+    (out / "report.md").write_text(markdown + "\n")
+    with (out / "report.csv").open("w", newline="") as handle:
+        csv.writer(handle).writerows(csv_rows)
+    figure = plot_error_curves(
+        curves_by_row(runs),
+        FIGURE_ACTIONS,
+        out / "figure3.png",
+        title="Error vs time (Figure 3 layout)",
+    )
+    return [out / "report.md", out / "report.csv", figure]
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("folder", type=Path, help="a run or multirun folder (searched recursively)")
+    parser.add_argument("--out", type=Path, default=None, help="where to write (default: folder)")
+    args = parser.parse_args(argv)
+    if not args.folder.is_dir():
+        raise SystemExit(f"error: {args.folder}: no such folder")
+    files = write_report(args.folder, args.out)
+    print("wrote " + ", ".join(map(str, files)))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,43 @@
+"""The fast training path computes what the plain per-step port computes."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from motionlab.models import Seq2SeqGRU
+from motionlab.models.naive import naive_forward
+
+
+@pytest.mark.parametrize(
+    ("residual", "tied", "decoding", "layers"),
+    [(True, True, "sampling", 1), (False, False, "supervised", 1), (True, False, "sampling", 2)],
+)
+def test_loss_and_gradients_equal_the_plain_loop(residual, tied, decoding, layers) -> None:
+    torch.manual_seed(0)
+    model = Seq2SeqGRU(
+        20, 64, num_layers=layers, residual=residual, tied=tied, decoding=decoding
+    ).double()
+    window = torch.randn(4, 60, 20, dtype=torch.float64)
+    observed, targets = window[:, :50], window[:, 50:]
+
+    def loss_and_grads(forward):
+        model.zero_grad()
+        loss = ((forward(model, observed, 10, targets) - targets) ** 2).mean()
+        loss.backward()
+        return loss.detach(), {n: p.grad.clone() for n, p in model.named_parameters()}
+
+    fast_loss, fast = loss_and_grads(Seq2SeqGRU.forward)
+    plain_loss, plain = loss_and_grads(naive_forward)
+    assert torch.allclose(fast_loss, plain_loss, rtol=1e-12)
+    assert fast.keys() == plain.keys()
+    for name in fast:
+        assert torch.allclose(fast[name], plain[name], rtol=1e-9, atol=1e-12), name
+    assert any(g.abs().sum() > 0 for g in fast.values())
+
+
+def test_inference_needs_no_gradient_bookkeeping() -> None:
+    model = Seq2SeqGRU(10, 32)
+    with torch.no_grad():
+        out = model(torch.randn(2, 50, 10), 5)
+    assert out.shape == (2, 5, 10) and not out.requires_grad

@@ -1,0 +1,182 @@
+"""Paper-row presets, table sweeps, and the report against the published numbers."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+from hydra_plugins.motionlab_table_sweeper.table_sweeper import table_jobs
+from motionlab.reference import PAPER_MS, published, table_layout
+from motionlab.report import build_report, write_report
+from motionlab.train import train
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+PRESETS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
+
+
+def compose_train(*overrides: str, hydra: bool = False):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose("train", overrides=list(overrides), return_hydra_config=hydra)
+
+
+def test_every_paper_row_has_a_preset() -> None:
+    rows = {compose_train(f"experiment={p}").row for p in PRESETS}
+    ours = {r for r in table_layout()["Table 1"][0] if r not in ("ERD", "LSTM-3LR", "SRNN")}
+    assert rows == ours
+
+
+@pytest.mark.parametrize(
+    ("preset", "expected"),
+    [
+        ("zero_noise_sa", dict(residual=False, decoding="supervised", horizon=1000, lr=0.05)),
+        ("sampling_based_sa", dict(residual=False, decoding="sampling", horizon=1000, lr=0.05)),
+        ("residual_sa", dict(residual=True, decoding="sampling", horizon=400, lr=0.05)),
+        ("residual_unsup_ma", dict(residual=True, one_hot=False, horizon=400, lr=0.005)),
+        ("residual_sup_ma", dict(residual=True, one_hot=True, tied=True, lr=0.005)),
+        ("untied_ma", dict(residual=True, one_hot=True, tied=False, lr=0.005)),
+    ],
+)
+def test_presets_set_what_the_paper_sets(preset: str, expected: dict) -> None:
+    cfg = compose_train(f"experiment={preset}")
+    seen = dict(
+        residual=cfg.model.residual,
+        decoding=cfg.model.decoding,
+        tied=cfg.model.tied,
+        horizon=cfg.data.horizon_ms,
+        lr=cfg.optim.lr,
+        one_hot=cfg.data.one_hot,
+    )
+    assert {k: seen[k] for k in expected} == expected
+    single = preset.endswith("_sa")
+    assert (cfg.data.actions == cfg.data.action) if single else cfg.data.actions == "all"
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_every_preset_runs_a_few_steps(tmp_path: Path, preset: str) -> None:
+    overrides = [
+        f"experiment={preset}",
+        "data.synthetic=true",
+        f"paths.run_dir={tmp_path}",
+        "trainer.max_steps=2",
+        "trainer.enable_progress_bar=false",
+    ]
+    if "running_average" not in preset and "zero_velocity" not in preset:
+        overrides.append("model.hidden_size=16")
+    results = train(compose_train(*overrides))
+    assert results["row"] == compose_train(f"experiment={preset}").row
+    assert results["actions"]
+
+
+@pytest.mark.parametrize(("table", "jobs"), [("table1", 18), ("table2", 15), ("all", 29)])
+def test_sweeps_expand_to_the_tables_jobs(table: str, jobs: int) -> None:
+    sweeper = compose_train(f"+table={table}", hydra=True).hydra.sweeper
+    assert sweeper._target_.endswith("TableSweeper")
+    assert len(table_jobs(sweeper.rows, 1, list(sweeper.unseeded), None)) == jobs
+
+
+def test_seeds_multiply_trained_rows_only() -> None:
+    sweeper = compose_train("+table=table1", hydra=True).hydra.sweeper
+    jobs = table_jobs(sweeper.rows, 3, list(sweeper.unseeded), None)
+    assert len(jobs) == 3 + 3 * (3 * 4 + 3)
+    assert ["experiment=zero_velocity"] in jobs
+    assert ["experiment=residual_sa", "data.action=eating", "seed=2"] in jobs
+    walking = table_jobs(sweeper.rows, 1, list(sweeper.unseeded), ["walking"])
+    assert len(walking) == 3 + 3 + 3
+
+
+def fake_results(folder: Path, row: str, trained_on: str, values: dict[str, float], seed=0):
+    folder.mkdir(parents=True)
+    results = {
+        "model": "m",
+        "row": row,
+        "trained_on": trained_on,
+        "seed": seed,
+        "ms": list(PAPER_MS),
+        "actions": {
+            a: {str(m): v + 0.01 * i for i, m in enumerate(PAPER_MS)} for a, v in values.items()
+        },
+        "per_frame": {a: [v] * 10 for a, v in values.items()},
+    }
+    (folder / "results.json").write_text(json.dumps(results))
+
+
+def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
+    fake_results(tmp_path / "0", "Residual sup. (MA)", "all", {"walking": 0.30, "eating": 0.20})
+    fake_results(
+        tmp_path / "1", "Residual sup. (MA)", "all", {"walking": 0.40, "eating": 0.20}, seed=1
+    )
+    fake_results(tmp_path / "2", "Residual (SA)", "walking", {"walking": 0.50})
+    fake_results(tmp_path / "3", "Residual (SA)", "eating", {"eating": 0.60, "walking": 9.0})
+    (tmp_path / "4").mkdir()
+    (tmp_path / "4" / "results.json").write_text("{broken")
+    markdown, rows = build_report(
+        [json.loads(p.read_text()) for p in sorted(tmp_path.glob("[0-3]/results.json"))]
+    )
+    walking = markdown.split("## Table 1 — walking")[1].split("##")[0]
+    paper = published()[("Residual sup. (MA)", "walking")]
+    line = next(x for x in walking.splitlines() if x.startswith("| Residual sup. (MA) |"))
+    assert "0.35 ± 0.07" in line  # mean and sample std of 0.30 and 0.40
+    assert f"{paper[80]:.2f}" in line and f"{0.35 - paper[80]:+.2f}" in line
+    sa = next(x for x in walking.splitlines() if x.startswith("| Residual (SA) |"))
+    assert "0.50" in sa and "9.00" not in sa  # an eating model does not count for walking
+    erd = next(x for x in walking.splitlines() if x.startswith("| ERD |"))
+    assert erd.count("—") == 8 and "0.93" in erd  # never run: ours and diff missing
+    table = {(r[1], r[2], r[3]): r for r in rows[1:]}
+    assert table[("Residual sup. (MA)", "walking", "80")][6] == "2"
+    assert table[("Untied (MA)", "smoking", "400")][4] == ""
+    assert float(table[("Residual (SA)", "eating", "80")][4]) == pytest.approx(0.60)
+
+
+def test_report_command_writes_files(tmp_path: Path) -> None:
+    fake_results(tmp_path / "run", "Zero-velocity", "all", {"walking": 0.39, "smoking": 0.26})
+    files = write_report(tmp_path)
+    assert [f.name for f in files] == ["report.md", "report.csv", "figure3.png"]
+    assert all(f.stat().st_size > 0 for f in files)
+    header = next(csv.reader((tmp_path / "report.csv").open()))
+    assert header[:4] == ["table", "row", "action", "ms"]
+
+
+def test_a_table_sweep_runs_and_reports(tmp_path: Path) -> None:
+    """The real multirun: Hydra launches the sweeper's jobs, the report reads them."""
+    import os
+    import subprocess
+    import sys
+
+    extra = tmp_path / "conf"
+    (extra / "table").mkdir(parents=True)
+    (extra / "table" / "tiny.yaml").write_text(
+        (CONF / "table" / "table1.yaml").read_text().split("    rows:")[0]
+        + "    rows: {residual_sa: [walking, eating], residual_sup_ma: null}\n"
+    )
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "motionlab.train",
+            f"hydra.searchpath=[file://{extra}]",
+            "+table=tiny",
+            "hydra.sweeper.only_actions=[walking]",
+            f"paths.output_dir={tmp_path}",
+            "data.synthetic=true",
+            "model.hidden_size=8",
+            "trainer.max_steps=2",
+            "trainer.enable_progress_bar=false",
+            "eval_horizon_ms=400",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env={**os.environ, "PYTHONWARNINGS": "ignore"},
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    found = sorted(tmp_path.rglob("results.json"))
+    assert len(found) == 2
+    rows = {json.loads(f.read_text())["row"] for f in found}
+    assert rows == {"Residual (SA)", "Residual sup. (MA)"}
+    [sweep_dir] = {f.parent.parent for f in found}
+    write_report(sweep_dir)
+    assert (sweep_dir / "report.md").read_text().count("Residual (SA)") >= 1

@@ -1,0 +1,110 @@
+"""Training end to end on synthetic data: every switch, the schedule, exact resume."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig
+
+from motionlab.data.synthetic import write_synthetic_release
+from motionlab.evaluate import evaluate
+from motionlab.train import train
+
+CONF = str(Path(__file__).resolve().parents[1] / "conf")
+TINY = ["data=synthetic", "model.hidden_size=16", "trainer.enable_progress_bar=false"]
+
+
+def config(run_dir: Path, *overrides: str, name: str = "train") -> DictConfig:
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        return compose(name, overrides=[f"paths.run_dir={run_dir}", *overrides])
+
+
+@pytest.mark.parametrize(
+    ("model", "weights", "loss", "data"),
+    list(
+        itertools.product(
+            ["residual", "seq2seq"],
+            ["tied", "untied"],
+            ["sampling", "supervised"],
+            ["synthetic", "unsup"],
+        )
+    ),
+)
+def test_every_switch_trains_and_evaluates(tmp_path: Path, model, weights, loss, data) -> None:
+    overrides = [
+        *TINY,
+        f"model={model}",
+        f"weights={weights}",
+        f"loss={loss}",
+        "trainer.max_steps=2",
+        "trainer.val_check_interval=2",
+        "eval_horizon_ms=400",
+    ]
+    if data == "unsup":
+        overrides.append("data.one_hot=false")
+    results = train(config(tmp_path, *overrides))
+    assert results["step"] == 2
+    assert results["model"] == "_".join([model, weights, loss])
+    assert len(results["actions"]) == 15
+    assert (tmp_path / "checkpoints" / "last.ckpt").is_file()
+    assert list((tmp_path / "tensorboard").glob("events.out.tfevents.*"))
+
+
+def test_learning_rate_decays_in_steps(tmp_path: Path) -> None:
+    cfg = config(
+        tmp_path,
+        *TINY,
+        "trainer.max_steps=5",
+        "trainer.val_check_interval=5",
+        "optim.lr_decay_steps=2",
+        "optim.lr=0.1",
+    )
+    train(cfg)
+    state = torch.load(tmp_path / "checkpoints" / "last.ckpt", weights_only=False)
+    assert state["optimizer_states"][0]["param_groups"][0]["lr"] == pytest.approx(0.1 * 0.95**2)
+    assert state["hyper_parameters"]["lr"] == 0.1
+
+
+def final_weights(run_dir: Path) -> dict[str, torch.Tensor]:
+    return torch.load(run_dir / "checkpoints" / "last.ckpt", weights_only=False)["state_dict"]
+
+
+def test_resume_reaches_the_same_weights(tmp_path: Path) -> None:
+    common = [*TINY, "trainer.val_check_interval=3"]
+    train(config(tmp_path / "straight", *common, "trainer.max_steps=6"))
+    train(config(tmp_path / "first", *common, "trainer.max_steps=3"))
+    resumed = train(
+        config(
+            tmp_path / "second",
+            *common,
+            "trainer.max_steps=6",
+            f"ckpt_path={tmp_path / 'first/checkpoints/last.ckpt'}",
+        )
+    )
+    assert resumed["step"] == 6
+    straight, again = final_weights(tmp_path / "straight"), final_weights(tmp_path / "second")
+    assert straight.keys() == again.keys()
+    for key in straight:
+        assert torch.equal(straight[key], again[key]), key
+    # and the stopped run differs, so the comparison can fail
+    stopped = final_weights(tmp_path / "first")
+    assert not all(torch.equal(stopped[k], straight[k]) for k in straight)
+
+
+def test_checkpoint_evaluates_without_training_data(tmp_path: Path) -> None:
+    train(config(tmp_path / "run", *TINY, "trainer.max_steps=2", "trainer.val_check_interval=2"))
+    test_only = write_synthetic_release(tmp_path / "s5", subjects=(5,))
+    cfg = config(
+        tmp_path / "eval",
+        f"ckpt={tmp_path / 'run/checkpoints/last.ckpt'}",
+        f"data.path={test_only}",
+        "horizon_ms=1000",
+        name="evaluate",
+    )
+    results = evaluate(cfg)
+    assert results["ms"] == [80, 160, 320, 400, 560, 1000]
+    assert len(results["actions"]) == 15
