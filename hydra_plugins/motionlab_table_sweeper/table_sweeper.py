@@ -7,7 +7,7 @@ command-line sweep such as ``optim.lr=0.005,0.05`` multiplies the table's jobs).
 """
 
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional  # real types: OmegaConf reads the dataclass
+from typing import Any
 
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.config_store import ConfigStore
@@ -18,18 +18,18 @@ from hydra.errors import HydraException
 @dataclass
 class TableSweeperConf:
     _target_: str = "hydra_plugins.motionlab_table_sweeper.table_sweeper.TableSweeper"
-    max_batch_size: Optional[int] = None  # noqa: UP045
-    params: Optional[Dict[str, str]] = None  # noqa: UP006, UP045
+    max_batch_size: int | None = None
+    params: dict[str, str] | None = None
     #: experiment preset -> actions to train one model each on; null: one job for all actions
-    rows: Dict[str, Any] = field(default_factory=dict)  # noqa: UP006
+    rows: dict[str, Any] = field(default_factory=dict)
     #: how many seeds (0, 1, ...) each trained row is run with
     seeds: int = 1
     #: rows that are deterministic (nothing trained): run once, whatever ``seeds`` says
-    unseeded: List[str] = field(  # noqa: UP006
+    unseeded: list[str] = field(
         default_factory=lambda: ["zero_velocity", "running_average_2", "running_average_4"]
     )
     #: restrict single-action rows to these actions (e.g. [walking] for a quick check)
-    only_actions: Optional[List[str]] = None  # noqa: UP006, UP045
+    only_actions: list[str] | None = None
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="table", node=TableSweeperConf)
