@@ -17,16 +17,18 @@ from typing import Any
 import hydra
 from hydra.utils import instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
+from torch import nn
 
 from motionlab.config import data_from_config, friendly_errors
+from motionlab.data import MotionData
 from motionlab.errors import ConfigError
-from motionlab.evaluation.results import format_table, write_results
+from motionlab.evaluation.results import format_tables, write_results
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.lit import MotionForecaster
 
 
-def evaluate(cfg: DictConfig) -> dict[str, Any]:
-    """Build the model and data that ``cfg`` names, evaluate, and return the results.
+def load_forecaster(cfg: DictConfig) -> tuple[nn.Module, MotionData, str | None]:
+    """The model (``ckpt=...`` or ``model=...``) and the data to evaluate it on.
 
     A checkpoint brings its own model, statistics, actions and one-hot setting, so only
     the test subject's recordings are read.
@@ -40,10 +42,13 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
             actions=module.hparams.actions,
             one_hot=module.hparams.one_hot,
         )
-        model, name = module.model, f"{module.model.name} ({Path(str(cfg.ckpt)).name})"
-    else:
-        model, name = instantiate(cfg.model).to(cfg.device), None
-        data = data_from_config(cfg.data)
+        return module.model, data, f"{module.model.name} ({Path(str(cfg.ckpt)).name})"
+    return instantiate(cfg.model).to(cfg.device), data_from_config(cfg.data), None
+
+
+def evaluate(cfg: DictConfig) -> dict[str, Any]:
+    """Evaluate what ``cfg`` names on the protocol; return the results."""
+    model, data, name = load_forecaster(cfg)
     results = evaluate_model(model, data, horizon_ms=int(cfg.horizon_ms), name=name)
     results["config"] = OmegaConf.to_container(cfg, resolve=True)
     return results
@@ -59,7 +64,7 @@ def load_checkpoint(path: str, device: str) -> MotionForecaster:
 @friendly_errors
 def main(cfg: DictConfig) -> None:
     results = evaluate(cfg)
-    print(format_table(results))
+    print(format_tables(results))
     files = write_results(results, cfg.paths.run_dir)
     print("wrote " + ", ".join(str(Path(f)) for f in files))
 

@@ -11,8 +11,10 @@ from torch.nn import functional as F
 
 from motionlab.data.normalization import Normalization
 from motionlab.data.windows import SOURCE_FRAMES
-from motionlab.evaluation.protocol import REPORT_MS, evaluate_windows, pick_ms
+from motionlab.evaluation.kinematics import euler_positions
+from motionlab.evaluation.protocol import REPORT_MS, evaluate_windows, pick_ms, to_euler
 from motionlab.evaluation.runner import euler_forecaster
+from motionlab.plots import skeleton_strip
 
 
 class MotionForecaster(L.LightningModule):
@@ -32,12 +34,14 @@ class MotionForecaster(L.LightningModule):
         lr: float = 0.005,
         lr_decay: float = 0.95,
         lr_decay_steps: int = 10_000,
+        log_strip: bool = True,
     ) -> None:
         super().__init__()
         self.save_hyperparameters()
         self.model = instantiate(model, input_size=input_size)
         self.normalization = Normalization.from_state_dict(normalization)
-        self._val_errors: dict[str, torch.Tensor] = {}
+        self._val_errors: dict[str, dict[str, torch.Tensor]] = {}
+        self._strip: tuple[str, tuple[torch.Tensor, ...]] | None = None
 
     def forward(self, observed: torch.Tensor, future_frames: int) -> torch.Tensor:
         return self.model(observed, future_frames)
@@ -59,25 +63,53 @@ class MotionForecaster(L.LightningModule):
     def validation_step(self, batch: dict[str, Any], batch_idx: int) -> None:
         """One action's 8 official windows, always forecast from the model's own output."""
         forecast = euler_forecaster(self.model, self.normalization)
-        self._val_errors.update(
-            evaluate_windows(forecast, {batch["action"]: batch["windows"]}, self.normalization)
+        curves = evaluate_windows(forecast, {batch["action"]: batch["windows"]}, self.normalization)
+        for metric, per_action in curves.items():
+            self._val_errors.setdefault(metric, {}).update(per_action)
+        if batch_idx == 0 and self.hparams.log_strip:
+            self._strip = (batch["action"], self._first_window_positions(batch["windows"]))
+
+    def _first_window_positions(self, windows: torch.Tensor):
+        """Observed, true and predicted joint positions of one window, for the picture."""
+        observed = windows[:1, :SOURCE_FRAMES]
+        predicted = euler_forecaster(self.model, self.normalization)(
+            observed, windows.shape[1] - SOURCE_FRAMES
         )
+        truth = euler_positions(to_euler(windows[:1], self.normalization))[0].cpu()
+        return truth[:SOURCE_FRAMES], truth[SOURCE_FRAMES:], euler_positions(predicted)[0].cpu()
 
     def on_validation_epoch_end(self) -> None:
-        if not self._val_errors:
-            return
-        picked = {a: pick_ms(curve) for a, curve in self._val_errors.items()}
-        metrics = {
-            f"val/{action}/{ms}ms": value for action, p in picked.items() for ms, value in p.items()
-        }
-        for ms in REPORT_MS:
-            values = [p[ms] for p in picked.values() if ms in p]
-            if values:
-                metrics[f"val/average/{ms}ms"] = sum(values) / len(values)
-        self.log_dict(metrics, on_step=False, on_epoch=True)
+        """Log every action x horizon and the averages: val/... (Euler), val_mm/... (3D)."""
+        metrics = {}
+        for metric, curves in self._val_errors.items():
+            prefix = "val" if metric == "euler" else f"val_{metric}"
+            picked = {a: pick_ms(curve) for a, curve in curves.items()}
+            for action, values in picked.items():
+                metrics.update({f"{prefix}/{action}/{ms}ms": v for ms, v in values.items()})
+            for ms in REPORT_MS:
+                values = [p[ms] for p in picked.values() if ms in p]
+                if values:
+                    metrics[f"{prefix}/average/{ms}ms"] = sum(values) / len(values)
+        if metrics:
+            self.log_dict(metrics, on_step=False, on_epoch=True)
         if "val/average/400ms" in metrics:
             self.log("val_avg_400ms", metrics["val/average/400ms"], prog_bar=True)
         self._val_errors = {}
+        self._log_strip()
+
+    def _log_strip(self) -> None:
+        """The first action's first window as a skeleton strip in TensorBoard's Images tab."""
+        strip, self._strip = self._strip, None
+        experiment = getattr(self.logger, "experiment", None)
+        if strip is None or not hasattr(experiment, "add_figure"):
+            return
+        action, (observed, truth, predicted) = strip
+        figure = skeleton_strip(
+            observed, truth, predicted, title=f"{action}, step {self.global_step}"
+        )
+        experiment.add_figure(
+            f"forecast/{action}", figure, global_step=self.global_step, close=True
+        )
 
     def configure_optimizers(self) -> dict[str, Any]:
         """Plain SGD; the rate times 0.95 every 10k steps (official schedule)."""

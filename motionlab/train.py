@@ -26,7 +26,7 @@ from omegaconf import DictConfig, OmegaConf
 from motionlab.checkpoint_io import AtomicCheckpointIO
 from motionlab.config import actions_of, data_from_config, data_path, friendly_errors
 from motionlab.datamodule import MotionDataModule
-from motionlab.evaluation.results import format_table, write_results
+from motionlab.evaluation.results import format_tables, write_results
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.lit import MotionForecaster
 
@@ -113,7 +113,7 @@ def _run_name(cfg: DictConfig) -> str:
 @friendly_errors
 def main(cfg: DictConfig) -> None:
     results = train(cfg)
-    print(format_table(results))
+    print(format_tables(results))
     files = write_results(results, cfg.paths.run_dir)
     print("wrote " + ", ".join(str(Path(f)) for f in files))
 

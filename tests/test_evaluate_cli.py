@@ -18,9 +18,13 @@ CONF = str(Path(__file__).resolve().parents[1] / "conf")
 
 
 def run_cli(*overrides: str, cwd: Path) -> subprocess.CompletedProcess:
+    return run_cli_module("motionlab.evaluate", *overrides, cwd=cwd)
+
+
+def run_cli_module(module: str, *overrides: str, cwd: Path) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
     return subprocess.run(
-        [sys.executable, "-m", "motionlab.evaluate", *overrides],
+        [sys.executable, "-m", module, *overrides],
         cwd=cwd,
         capture_output=True,
         text=True,
@@ -29,7 +33,7 @@ def run_cli(*overrides: str, cwd: Path) -> subprocess.CompletedProcess:
     )
 
 
-def test_compose_and_evaluate_running_average(synthetic_folder: Path) -> None:
+def test_compose_and_evaluate_running_average(synthetic_folder: Path, tmp_path: Path) -> None:
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
         cfg = compose(
             "evaluate",
@@ -37,6 +41,7 @@ def test_compose_and_evaluate_running_average(synthetic_folder: Path) -> None:
                 "model=running_average",
                 "model.frames=4",
                 f"data.path={synthetic_folder}",
+                f"paths.run_dir={tmp_path}",
             ],
         )
     results = evaluate(cfg)
@@ -80,3 +85,39 @@ def test_cli_missing_data_is_one_clear_line(tmp_path: Path) -> None:
     assert done.returncode == 2
     assert "error: /no/such/h3.6m.zip: no such file or folder" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_results_carry_the_3d_error_beside_the_euler_error(
+    synthetic_folder: Path, tmp_path: Path
+) -> None:
+    overrides = [
+        "model=zero_velocity",
+        f"data.path={synthetic_folder}",
+        f"paths.run_dir={tmp_path}",
+    ]
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        cfg = compose("evaluate", overrides=overrides)
+    results = evaluate(cfg)
+    assert set(results["actions_mm"]) == set(results["actions"])
+    assert results["average_mm"]["80"] > 0 and len(results["per_frame_mm"]["walking"]) == 25
+    assert "22 moving joints" in results["protocol"]["metric_mm"]
+
+
+def test_visualize_writes_strip_and_animation(synthetic_folder: Path, tmp_path: Path) -> None:
+    done = run_cli_module(
+        "motionlab.visualize",
+        "model=zero_velocity",
+        "action=eating",
+        f"data.path={synthetic_folder}",
+        f"paths.output_dir={tmp_path}",
+        "horizon_ms=400",
+        cwd=tmp_path,
+    )
+    assert done.returncode == 0, done.stderr
+    [strip] = list(tmp_path.rglob("strip_eating_0.png"))
+    [gif] = list(tmp_path.rglob("animation_eating_0.gif"))
+    from PIL import Image
+
+    with Image.open(gif) as image:
+        assert image.n_frames == 50 + 10
+    assert strip.stat().st_size > 0

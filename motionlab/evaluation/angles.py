@@ -76,3 +76,26 @@ def poses_to_euler(poses: torch.Tensor) -> torch.Tensor:
     joints = poses[..., 3:].reshape(*poses.shape[:-1], -1, 3)
     euler = expmap_to_euler(joints).reshape(*poses.shape[:-1], -1)
     return torch.cat([poses[..., :3], euler], dim=-1)
+
+
+def _axis_rotation(angle: torch.Tensor, axis: int) -> torch.Tensor:
+    """(...,) angles -> (..., 3, 3) right-handed rotations about x (0), y (1) or z (2)."""
+    c, s = torch.cos(angle), torch.sin(angle)
+    one, zero = torch.ones_like(angle), torch.zeros_like(angle)
+    rows = {
+        0: [[one, zero, zero], [zero, c, -s], [zero, s, c]],
+        1: [[c, zero, s], [zero, one, zero], [-s, zero, c]],
+        2: [[c, -s, zero], [s, c, zero], [zero, zero, one]],
+    }[axis]
+    return torch.stack([torch.stack(r, -1) for r in rows], -2)
+
+
+def euler_to_rotmat(euler: torch.Tensor) -> torch.Tensor:
+    """(..., 3) Euler angles -> (..., 3, 3): the inverse of :func:`rotmat_to_euler`.
+
+    RotMat2Euler's angles (e1, e2, e3) describe R = (Rz(e3) Ry(e2) Rx(e1))^T. Needed to
+    place poses forecast in Euler space (the running averages) on the skeleton.
+    """
+    e1, e2, e3 = euler.unbind(-1)
+    rotation = _axis_rotation(e3, 2) @ _axis_rotation(e2, 1) @ _axis_rotation(e1, 0)
+    return rotation.transpose(-1, -2)

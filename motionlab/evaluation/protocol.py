@@ -10,6 +10,7 @@ from motionlab.data.h36m import FRAME_MS
 from motionlab.data.normalization import Normalization
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
+from motionlab.evaluation.kinematics import position_error
 
 #: Milliseconds reported by the paper (80-400) and by later work (560, 1000).
 REPORT_MS: tuple[int, ...] = (80, 160, 320, 400, 560, 1000)
@@ -52,22 +53,29 @@ def to_euler(normalized: torch.Tensor, normalization: Normalization) -> torch.Te
 Forecaster = Callable[[torch.Tensor, int], torch.Tensor]
 
 
+#: The metrics every evaluation reports: Euler-angle error, and 3D joint error in mm.
+METRICS = ("euler", "mm")
+
+
 def evaluate_windows(
     forecast_euler: Forecaster,
     windows: Mapping[str, torch.Tensor],
     normalization: Normalization,
     source_frames: int = 50,
-) -> dict[str, torch.Tensor]:
-    """Mean error per predicted frame for each action: {action: (T,) float64}.
+) -> dict[str, dict[str, torch.Tensor]]:
+    """Mean error per predicted frame: {metric: {action: (T,) float64}}.
 
     ``windows[action]`` is (8, source_frames + T, width) in model space;
-    ``forecast_euler(observed, T)`` returns (8, T, 99) Euler poses.
+    ``forecast_euler(observed, T)`` returns (8, T, 99) Euler poses. Metrics: "euler" (the
+    paper's) and "mm" (mean per-joint position error of the 22 moving joints).
     """
-    errors = {}
+    errors: dict[str, dict[str, torch.Tensor]] = {metric: {} for metric in METRICS}
     for action, window in windows.items():
         observed, future = window[:, :source_frames], window[:, source_frames:]
         predicted = forecast_euler(observed, future.shape[1])
-        errors[action] = euler_error(predicted, to_euler(future, normalization)).mean(dim=0)
+        target = to_euler(future, normalization)
+        errors["euler"][action] = euler_error(predicted, target).mean(dim=0)
+        errors["mm"][action] = position_error(predicted, target).mean(dim=0)
     return errors
 
 

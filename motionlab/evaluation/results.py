@@ -7,16 +7,34 @@ import json
 from pathlib import Path
 from typing import Any
 
+#: Key suffix in results.json -> (CSV metric name, title, number format)
+METRICS = {
+    "": ("euler", "Euler-angle error", "5.2f"),
+    "_mm": ("mm", "3D joint position error (mm)", "5.1f"),
+}
 
-def format_table(results: dict[str, Any], metric: str = "actions") -> str:
+
+def format_tables(results: dict[str, Any]) -> str:
+    """Every metric's table, one after the other."""
+    return "\n\n".join(
+        format_table(results, suffix) for suffix in METRICS if "actions" + suffix in results
+    )
+
+
+def format_table(results: dict[str, Any], suffix: str = "") -> str:
     """Actions x milliseconds, then the average; missing actions say so in their row."""
+    _, title, number = METRICS[suffix]
     ms = results["ms"]
-    rows = results[metric]
-    width = max([len(a) for a in [*rows, *results["missing_actions"], "average"]])
+    rows = results["actions" + suffix]
+    width = max([len(a) for a in [*rows, *results["missing_actions"], "average (15)"]])
     header = f"{'ms':<{width}} | " + " | ".join(f"{m:>5}" for m in ms)
-    lines = [f"{results['model']} ({results['protocol']['name']})", header, "-" * len(header)]
+    lines = [
+        f"{results['model']}: {title} ({results['protocol']['name']})",
+        header,
+        "-" * len(header),
+    ]
     for action, values in rows.items():
-        lines.append(f"{action:<{width}} | " + " | ".join(f"{values[str(m)]:5.2f}" for m in ms))
+        lines.append(f"{action:<{width}} | " + " | ".join(f"{values[str(m)]:{number}}" for m in ms))
     for action in results["missing_actions"]:
         lines.append(
             f"{action:<{width}} | "
@@ -24,15 +42,15 @@ def format_table(results: dict[str, Any], metric: str = "actions") -> str:
             + "   (no test recordings)"
         )
     lines.append("-" * len(header))
-    average = results["average"]
+    average = results["average" + suffix]
     if average:
         label = f"average ({len(rows)})" if results["missing_actions"] else "average"
-        lines.append(f"{label:<{width}} | " + " | ".join(f"{average[str(m)]:5.2f}" for m in ms))
+        lines.append(f"{label:<{width}} | " + " | ".join(f"{average[str(m)]:{number}}" for m in ms))
     return "\n".join(lines)
 
 
 def write_results(results: dict[str, Any], folder: str | Path) -> list[Path]:
-    """Write ``results.json`` and ``results.csv`` (one row per action, then the average)."""
+    """Write ``results.json`` and ``results.csv`` (per metric: each action, then the average)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     json_file = folder / "results.json"
@@ -42,19 +60,18 @@ def write_results(results: dict[str, Any], folder: str | Path) -> list[Path]:
     with csv_file.open("w", newline="") as handle:
         writer = csv.writer(handle)
         writer.writerow(["model", "metric", "action", *ms])
-        for action, values in results["actions"].items():
-            writer.writerow(
-                [results["model"], "euler", action, *(f"{values[str(m)]:.6f}" for m in ms)]
-            )
-        for action in results["missing_actions"]:
-            writer.writerow([results["model"], "euler", action, *([""] * len(ms))])
-        if results["average"]:
-            writer.writerow(
-                [
-                    results["model"],
-                    "euler",
-                    "average",
-                    *(f"{results['average'][str(m)]:.6f}" for m in ms),
-                ]
-            )
+        for suffix, (metric, _, _) in METRICS.items():
+            if "actions" + suffix not in results:
+                continue
+            for action, values in results["actions" + suffix].items():
+                writer.writerow(
+                    [results["model"], metric, action, *(f"{values[str(m)]:.6f}" for m in ms)]
+                )
+            for action in results["missing_actions"]:
+                writer.writerow([results["model"], metric, action, *([""] * len(ms))])
+            average = results["average" + suffix]
+            if average:
+                writer.writerow(
+                    [results["model"], metric, "average", *(f"{average[str(m)]:.6f}" for m in ms)]
+                )
     return [json_file, csv_file]

@@ -50,6 +50,8 @@ def protocol_description(future_frames: int) -> dict[str, Any]:
         "predicted_frames": future_frames,
         "metric": "euler: sqrt of summed squared Euler-angle differences, global columns zeroed",
         "column_mask": f"ground-truth std > {MIN_GT_STD} over the {future_frames} predicted frames",
+        "metric_mm": "mean per-joint position error in mm over the 22 moving joints, global "
+        "translation and rotation removed",
     }
 
 
@@ -73,23 +75,28 @@ def evaluate_model(
         action: torch.from_numpy(data.test_windows(action, frames)).to(device)
         for action in data.evaluable_actions
     }
-    per_frame = evaluate_windows(
+    curves = evaluate_windows(
         euler_forecaster(model, data.normalization), windows, data.normalization
     )
-    picked = {action: pick_ms(curve, ms) for action, curve in per_frame.items()}
     reported = [m for m in ms if m <= horizon_ms]
-    average = (
-        {m: sum(p[m] for p in picked.values()) / len(picked) for m in reported} if picked else {}
-    )
-    return {
+    results: dict[str, Any] = {
         "model": name or getattr(model, "name", type(model).__name__),
         "protocol": protocol_description(frames),
         "source": data.source,
         "ms": reported,
-        "actions": {a: {str(m): v for m, v in p.items()} for a, p in picked.items()},
-        "average": {str(m): v for m, v in average.items()},
-        "evaluated_actions": list(data.evaluable_actions),
-        "missing_actions": list(data.missing_actions),
-        "missing_recordings": [s.relpath for s in data.missing],
-        "per_frame": {a: curve.tolist() for a, curve in per_frame.items()},
     }
+    for metric, suffix in (("euler", ""), ("mm", "_mm")):
+        picked = {action: pick_ms(curve, reported) for action, curve in curves[metric].items()}
+        results["actions" + suffix] = {
+            a: {str(m): v for m, v in p.items()} for a, p in picked.items()
+        }
+        results["average" + suffix] = (
+            {str(m): sum(p[m] for p in picked.values()) / len(picked) for m in reported}
+            if picked
+            else {}
+        )
+        results["per_frame" + suffix] = {a: c.tolist() for a, c in curves[metric].items()}
+    results["evaluated_actions"] = list(data.evaluable_actions)
+    results["missing_actions"] = list(data.missing_actions)
+    results["missing_recordings"] = [s.relpath for s in data.missing]
+    return results

@@ -1,0 +1,66 @@
+"""Forward kinematics of the Human3.6M skeleton, batched over windows and frames.
+
+Row-vector convention of the official code: a joint's global rotation is R_j G_parent,
+its position offset_j G_parent + position_parent; the root adds the global translation.
+The loop runs over the 32 joints (parents first), never over frames.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from motionlab.data.skeleton import MOVING_JOINTS, OFFSETS, PARENTS
+from motionlab.evaluation.angles import euler_to_rotmat, expmap_to_rotmat
+
+GLOBAL_COLUMNS = 6
+
+
+def positions_from_rotations(rotations: torch.Tensor, translation: torch.Tensor) -> torch.Tensor:
+    """(..., 32, 3, 3) local rotations and (..., 3) root translation -> (..., 32, 3) mm."""
+    offsets = torch.tensor(OFFSETS, dtype=rotations.dtype, device=rotations.device)
+    global_rotations: list[torch.Tensor] = []
+    positions: list[torch.Tensor] = []
+    for joint, parent in enumerate(PARENTS):
+        local = rotations[..., joint, :, :]
+        if parent < 0:
+            global_rotations.append(local)
+            positions.append(offsets[joint] + translation)
+            continue
+        parent_rotation = global_rotations[parent]
+        positions.append((offsets[joint] @ parent_rotation) + positions[parent])
+        global_rotations.append(local @ parent_rotation)
+    return torch.stack(positions, dim=-2)
+
+
+def _without_global_motion(poses: torch.Tensor) -> torch.Tensor:
+    poses = poses.clone()
+    poses[..., :GLOBAL_COLUMNS] = 0
+    return poses
+
+
+def expmap_positions(poses: torch.Tensor, zero_global: bool = True) -> torch.Tensor:
+    """(..., 99) exp-map poses -> (..., 32, 3) joint positions in mm."""
+    if zero_global:
+        poses = _without_global_motion(poses)
+    joints = poses[..., 3:].reshape(*poses.shape[:-1], 32, 3)
+    return positions_from_rotations(expmap_to_rotmat(joints), poses[..., :3])
+
+
+def euler_positions(poses: torch.Tensor, zero_global: bool = True) -> torch.Tensor:
+    """(..., 99) Euler-angle poses (as the protocol compares them) -> (..., 32, 3) mm."""
+    if zero_global:
+        poses = _without_global_motion(poses)
+    joints = poses[..., 3:].reshape(*poses.shape[:-1], 32, 3)
+    return positions_from_rotations(euler_to_rotmat(joints), poses[..., :3])
+
+
+def position_error(predicted: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Mean per-joint position error (mm) over the 22 moving joints: (B, T, 99) x2 -> (B, T).
+
+    Both are Euler poses; global translation and rotation are removed first.
+    """
+    joints = list(MOVING_JOINTS)
+    difference = (
+        euler_positions(predicted)[..., joints, :] - euler_positions(target)[..., joints, :]
+    )
+    return torch.linalg.vector_norm(difference, dim=-1).mean(dim=-1)

@@ -1,0 +1,66 @@
+"""Draw a forecast on the skeleton: a PNG strip and a GIF, prediction over ground truth.
+
+    python -m motionlab.visualize model=zero_velocity action=walking
+    python -m motionlab.visualize ckpt=outputs/train/.../last.ckpt action=eating window=3
+
+Files go to the run folder (outputs/visualize/<date>/<time>/): strip_<action>_<window>.png
+and animation_<action>_<window>.gif. Global translation and rotation are removed, as for
+the errors.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import hydra
+import torch
+from omegaconf import DictConfig
+
+from motionlab.config import friendly_errors
+from motionlab.data.dataset import MotionData
+from motionlab.data.h36m import FRAME_MS
+from motionlab.data.windows import NUM_TEST_WINDOWS, SOURCE_FRAMES
+from motionlab.errors import ConfigError
+from motionlab.evaluate import load_forecaster
+from motionlab.evaluation.kinematics import euler_positions
+from motionlab.evaluation.protocol import to_euler
+from motionlab.evaluation.runner import euler_forecaster
+from motionlab.plots import save_animation, save_strip
+
+
+@torch.no_grad()
+def forecast_positions(model, data: MotionData, action: str, window: int, horizon_ms: int):
+    """(observed, ground truth, predicted) joint positions in mm of one test window."""
+    if action not in data.evaluable_actions:
+        raise ConfigError(
+            f"action={action}: no test recordings for it here; "
+            f"choose one of {', '.join(data.evaluable_actions)}"
+        )
+    if not 0 <= window < NUM_TEST_WINDOWS:
+        raise ConfigError(f"window={window}: choose 0..{NUM_TEST_WINDOWS - 1}")
+    frames = horizon_ms // FRAME_MS
+    windows = torch.from_numpy(data.test_windows(action, frames))
+    observed = windows[:, :SOURCE_FRAMES]
+    predicted = euler_forecaster(model.eval(), data.normalization)(observed, frames)
+    truth = to_euler(windows, data.normalization)
+    positions = euler_positions(truth[window])
+    return positions[:SOURCE_FRAMES], positions[SOURCE_FRAMES:], euler_positions(predicted[window])
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="visualize")
+@friendly_errors
+def main(cfg: DictConfig) -> None:
+    model, data, name = load_forecaster(cfg)
+    observed, truth, predicted = forecast_positions(
+        model, data, str(cfg.action), int(cfg.window), int(cfg.horizon_ms)
+    )
+    title = f"{name or getattr(model, 'name', 'model')} — {cfg.action}, window {cfg.window}"
+    folder = Path(cfg.paths.run_dir)
+    stem = f"{cfg.action}_{cfg.window}"
+    strip = save_strip(folder / f"strip_{stem}.png", observed, truth, predicted, title=title)
+    gif = save_animation(folder / f"animation_{stem}.gif", observed, truth, predicted, title=title)
+    print(f"wrote {strip}\nwrote {gif}")
+
+
+if __name__ == "__main__":
+    main()
