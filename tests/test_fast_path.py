@@ -41,3 +41,20 @@ def test_inference_needs_no_gradient_bookkeeping() -> None:
     with torch.no_grad():
         out = model(torch.randn(2, 50, 10), 5)
     assert out.shape == (2, 5, 10) and not out.requires_grad
+
+
+def test_mixed_precision_runs_and_stays_close_to_fp32() -> None:
+    torch.manual_seed(0)
+    model = Seq2SeqGRU(20, 64)
+    window = torch.randn(4, 60, 20)
+
+    def grads(autocast: bool):
+        model.zero_grad()
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=autocast):
+            loss = ((model(window[:, :50], 10) - window[:, 50:]) ** 2).mean()
+        loss.backward()
+        return torch.cat([p.grad.flatten() for p in model.parameters()])
+
+    full, mixed = grads(False), grads(True)
+    assert mixed.dtype == torch.float32 and torch.isfinite(mixed).all()
+    assert torch.nn.functional.cosine_similarity(full, mixed, dim=0) > 0.99

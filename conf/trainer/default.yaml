@@ -7,6 +7,7 @@ gradient_clip_val: 5.0       # global gradient-norm clip, as the paper
 gradient_clip_algorithm: norm
 accelerator: auto            # cpu here; gpu when there is one (trainer.accelerator=gpu)
 devices: 1
+strategy: auto               # ddp for one run over several GPUs (not inside a multirun)
 precision: 32-true           # bf16-mixed for mixed precision
 log_every_n_steps: 50
 enable_progress_bar: true

@@ -27,6 +27,7 @@ class _CollectWeightGrad(Function):
     @staticmethod
     def forward(ctx, weight: torch.Tensor, pairs: _Pairs) -> torch.Tensor:  # type: ignore[override]
         ctx.pairs = pairs
+        ctx.weight_dtype = weight.dtype
         ctx.set_materialize_grads(False)
         return weight.view_as(weight)
 
@@ -35,7 +36,10 @@ class _CollectWeightGrad(Function):
         pairs: _Pairs = ctx.pairs
         if not pairs.inputs:
             return None, None
-        grad = torch.cat(pairs.inputs).T @ torch.cat(pairs.grads)
+        # under autocast the stored gradients may be bf16/fp16: the one product runs in the
+        # weight's own precision
+        inputs = torch.cat(pairs.inputs).to(ctx.weight_dtype)
+        grad = inputs.T @ torch.cat(pairs.grads).to(ctx.weight_dtype)
         pairs.inputs.clear()
         pairs.grads.clear()
         return grad, None
@@ -61,7 +65,7 @@ class _DeferredMatmul(Function):
         if ctx.needs_input_grad[1]:
             ctx.pairs.inputs.append(x)
             ctx.pairs.grads.append(grad)
-        grad_x = grad @ weight.T if ctx.needs_input_grad[0] else None
+        grad_x = grad @ weight.T.to(grad.dtype) if ctx.needs_input_grad[0] else None
         return grad_x, None, None
 
 
