@@ -1,0 +1,239 @@
+"""Training-step speed: the plain PyTorch loop, the project's model, and its options, side by side.
+
+    python benchmarks/train_step.py                 # CPU, fp32 and bf16, batch 16, 1024 units
+    python benchmarks/train_step.py --device cuda   # on a GPU
+    python benchmarks/train_step.py --lightning     # also time the LightningModule in a Trainer
+
+Every variant does one full training step (forward over 49 encoder + 10 decoder steps,
+MSE loss, backward, global-norm clip 5, SGD) on the same random windows, in this process,
+one after the other, repeated; the table gives the median ms/step, the ratio to the plain
+loop, GFLOP/s achieved and the fraction of a measured matrix-product peak for that dtype.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from collections.abc import Callable
+
+import torch
+from torch import nn
+
+from motionlab.models import Seq2SeqGRU
+
+SOURCE, TARGET = 50, 10
+
+
+class PlainSeq2Seq(nn.Module):
+    """What a straightforward port writes: nn.GRUCell stepped over the 59 frames."""
+
+    def __init__(self, width: int, hidden: int) -> None:
+        super().__init__()
+        self.cell = nn.GRUCell(width, hidden)
+        self.output = nn.Linear(hidden, width)
+
+    def forward(self, observed: torch.Tensor, frames: int) -> torch.Tensor:
+        h = observed.new_zeros(len(observed), self.cell.hidden_size)
+        for t in range(observed.shape[1] - 1):
+            h = self.cell(observed[:, t], h)
+        frame, outputs = observed[:, -1], []
+        for _ in range(frames):
+            h = self.cell(frame, h)
+            frame = frame + self.output(h)
+            outputs.append(frame)
+        return torch.stack(outputs, 1)
+
+
+def step_flops(batch: int, width: int, hidden: int) -> float:
+    """Matrix-product FLOPs of one training step (backward counted as twice the forward)."""
+    gru = 2 * batch * (width + hidden) * 3 * hidden  # one GRU step
+    forward = (SOURCE - 1 + TARGET) * gru + TARGET * 2 * batch * hidden * width
+    return 3.0 * forward
+
+
+def matmul_peak(device: str, dtype: torch.dtype, rows: int, size: int = 2048) -> float:
+    """GFLOP/s of a (rows x size) @ (size x size) product, the best of several runs."""
+    a = torch.randn(rows, size, device=device, dtype=dtype)
+    b = torch.randn(size, size, device=device, dtype=dtype)
+    best = float("inf")
+    for _ in range(20 if rows < size else 5):
+        _sync(device)
+        start = time.perf_counter()
+        for _ in range(10):
+            a @ b
+        _sync(device)
+        best = min(best, (time.perf_counter() - start) / 10)
+    return 2 * rows * size * size / best / 1e9
+
+
+def _sync(device: str) -> None:
+    if device.startswith("cuda"):
+        torch.cuda.synchronize()
+
+
+def make_step(
+    model: nn.Module, window: torch.Tensor, autocast: torch.dtype | None
+) -> Callable[[], None]:
+    optimizer = torch.optim.SGD(model.parameters(), lr=0.005)
+    device_type = window.device.type
+
+    def step() -> None:
+        with torch.autocast(
+            device_type, dtype=autocast or torch.float32, enabled=autocast is not None
+        ):
+            predicted = model(window[:, :SOURCE], TARGET)
+            loss = ((predicted - window[:, SOURCE:]) ** 2).mean()
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(model.parameters(), 5.0)
+        optimizer.step()
+
+    return step
+
+
+def time_step(step: Callable[[], None], device: str, warmup: int, repeats: int) -> float:
+    for _ in range(warmup):
+        step()
+    times = []
+    for _ in range(repeats):
+        _sync(device)
+        start = time.perf_counter()
+        step()
+        _sync(device)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def time_lightning(width: int, hidden: int, batch: int, steps: int, precision: str) -> float:
+    """ms/step of the LightningModule inside a Trainer (its own loop, clip and logging)."""
+    import lightning as L
+    from torch.utils.data import DataLoader, IterableDataset
+
+    from motionlab.lit import MotionForecaster
+
+    class Windows(IterableDataset):
+        def __iter__(self):
+            while True:
+                yield torch.randn(batch, SOURCE + TARGET, width)
+
+    class Clock(L.Callback):
+        def __init__(self) -> None:
+            self.times: list[float] = []
+
+        def on_train_batch_start(self, *args) -> None:
+            self.start = time.perf_counter()
+
+        def on_train_batch_end(self, *args) -> None:
+            self.times.append(time.perf_counter() - self.start)
+
+    normalization = {"mean": [0.0] * 99, "std": [1.0] * 99, "dims_to_use": list(range(width))}
+    module = MotionForecaster(
+        model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": hidden},
+        input_size=width,
+        normalization=normalization,
+        actions=["walking"],
+        one_hot=False,
+        log_strip=False,
+    )
+    clock = Clock()
+    trainer = L.Trainer(
+        max_steps=steps,
+        accelerator="cpu",
+        precision=precision,
+        logger=False,
+        enable_checkpointing=False,
+        enable_progress_bar=False,
+        enable_model_summary=False,
+        gradient_clip_val=5.0,
+        limit_val_batches=0,
+        callbacks=[clock],
+    )
+    trainer.fit(module, DataLoader(Windows(), batch_size=None))
+    return statistics.median(clock.times[3:])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--device", default="cpu")
+    parser.add_argument("--hidden", type=int, default=1024)
+    parser.add_argument("--width", type=int, default=54 + 15, help="54 pose + 15 label columns")
+    parser.add_argument("--batch", type=int, default=16)
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--warmup", type=int, default=2)
+    parser.add_argument("--lightning", action="store_true", help="also time the Trainer loop")
+    parser.add_argument("--compile", action="store_true", help="also try torch.compile")
+    args = parser.parse_args()
+    device, width, hidden = args.device, args.width, args.hidden
+    torch.manual_seed(0)
+    window = torch.randn(args.batch, SOURCE + TARGET, width, device=device)
+    bf16 = torch.bfloat16
+
+    variants: list[tuple[str, nn.Module, torch.dtype | None]] = [
+        ("plain loop (nn.GRUCell), fp32", PlainSeq2Seq(width, hidden), None),
+        ("motionlab Seq2SeqGRU, fp32", Seq2SeqGRU(width, hidden), None),
+        ("motionlab Seq2SeqGRU, bf16 autocast", Seq2SeqGRU(width, hidden), bf16),
+    ]
+    if args.compile:
+        variants.append(
+            ("motionlab + torch.compile, fp32", torch.compile(Seq2SeqGRU(width, hidden)), None)
+        )
+    rows = []
+    for name, model, autocast in variants:
+        model.to(device)
+        seconds = time_step(make_step(model, window, autocast), device, args.warmup, args.repeats)
+        rows.append((name, seconds, autocast or torch.float32))
+    if args.lightning and device == "cpu":
+        for precision, dtype in (("32-true", torch.float32), ("bf16-mixed", bf16)):
+            seconds = time_lightning(width, hidden, args.batch, args.repeats + 5, precision)
+            rows.append((f"MotionForecaster in a Trainer, {precision}", seconds, dtype))
+
+    flops = step_flops(args.batch, width, hidden)
+    peaks = {
+        dtype: (matmul_peak(device, dtype, 2048), matmul_peak(device, dtype, args.batch))
+        for dtype in {r[2] for r in rows}
+    }
+    plain = rows[0][1]
+    print(
+        f"device: {device}, threads: {torch.get_num_threads()}, batch {args.batch}, "
+        f"{hidden} units, {SOURCE - 1}+{TARGET} steps, {flops / 1e9:.1f} GFLOP/step"
+    )
+    for dtype, (big, small) in peaks.items():
+        print(
+            f"matmul peak {str(dtype).replace('torch.', '')}: {big:.0f} GFLOP/s (2048 rows), "
+            f"{small:.0f} GFLOP/s ({args.batch} rows)"
+        )
+    print(
+        f"{'variant':<44} {'ms/step':>8} {'x plain':>8} {'GFLOP/s':>8} {'% peak':>7} "
+        f"{'% 16-row':>8}"
+    )
+    for name, seconds, dtype in rows:
+        rate = flops / seconds / 1e9
+        big, small = peaks[dtype]
+        print(
+            f"{name:<44} {seconds * 1e3:8.1f} {plain / seconds:8.2f} {rate:8.1f} "
+            f"{100 * rate / big:6.0f}% {100 * rate / small:7.0f}%"
+        )
+
+    model = Seq2SeqGRU(width, hidden).to(device).eval()
+    one = window[:1, :SOURCE]
+    with torch.no_grad():
+        forecast = time_step(lambda: model(one, TARGET), device, args.warmup, args.repeats)
+        step_only = time_step(lambda: model(one, 1), device, args.warmup, args.repeats)
+        encode = time_step(
+            lambda: model.encoder.run(
+                one[:, :-1], model.initial_states(1, one), model.encoder.products()
+            ),
+            device,
+            args.warmup,
+            args.repeats,
+        )
+    print(
+        f"inference, one window: forecast {TARGET} frames {forecast * 1e3:.1f} ms "
+        f"(encoder {encode * 1e3:.1f} ms; each further decoder frame "
+        f"~{(forecast - step_only) / (TARGET - 1) * 1e3:.2f} ms)"
+    )
+
+
+if __name__ == "__main__":
+    main()
