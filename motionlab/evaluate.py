@@ -22,7 +22,7 @@ from torch import nn
 from motionlab.config import data_from_config, friendly_errors
 from motionlab.data import MotionData
 from motionlab.errors import ConfigError
-from motionlab.evaluation.results import format_tables, write_results
+from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.lit import MotionForecaster
 
@@ -64,9 +64,7 @@ def load_checkpoint(path: str, device: str) -> MotionForecaster:
 @friendly_errors
 def main(cfg: DictConfig) -> None:
     results = evaluate(cfg)
-    print(format_tables(results))
-    files = write_results(results, cfg.paths.run_dir)
-    print("wrote " + ", ".join(str(Path(f)) for f in files))
+    print_and_write(results, cfg.paths.run_dir)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,6 @@ checkpoints (one per evaluation, plus last.ckpt), and results.json of the final 
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import hydra
@@ -26,7 +25,7 @@ from omegaconf import DictConfig, OmegaConf
 from motionlab.checkpoint_io import AtomicCheckpointIO
 from motionlab.config import actions_of, data_from_config, data_path, friendly_errors
 from motionlab.datamodule import MotionDataModule
-from motionlab.evaluation.results import format_tables, write_results
+from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.lit import MotionForecaster
 
@@ -102,7 +101,7 @@ def _describe(
 def _run_name(cfg: DictConfig) -> str:
     model = cfg.model
     if "residual" not in model:  # a baseline
-        return get_class(model._target_)(**{k: v for k, v in model.items() if k != "_target_"}).name
+        return instantiate(model).name
     parts = ["residual" if model.residual else "seq2seq"]
     parts.append("tied" if model.tied else "untied")
     parts.append(model.decoding)
@@ -113,9 +112,7 @@ def _run_name(cfg: DictConfig) -> str:
 @friendly_errors
 def main(cfg: DictConfig) -> None:
     results = train(cfg)
-    print(format_tables(results))
-    files = write_results(results, cfg.paths.run_dir)
-    print("wrote " + ", ".join(str(Path(f)) for f in files))
+    print_and_write(results, cfg.paths.run_dir)
 
 
 if __name__ == "__main__":

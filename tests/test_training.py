@@ -108,3 +108,52 @@ def test_checkpoint_evaluates_without_training_data(tmp_path: Path) -> None:
     results = evaluate(cfg)
     assert results["ms"] == [80, 160, 320, 400, 560, 1000]
     assert len(results["actions"]) == 15
+
+
+@pytest.mark.slow
+def test_resume_after_sigkill_matches_an_uninterrupted_run(tmp_path: Path) -> None:
+    """Kill a real training process with SIGKILL, resume from its last.ckpt, compare."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    common = [
+        *TINY,
+        "model.hidden_size=8",
+        "trainer.val_check_interval=100",
+        "trainer.max_steps=400",
+        "eval_horizon_ms=400",
+    ]
+    train(config(tmp_path / "straight", *common))
+    killed_dir = tmp_path / "killed"
+    process = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "motionlab.train",
+            *common,
+            f"paths.run_dir={killed_dir}",
+            f"paths.output_dir={tmp_path / 'hydra'}",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env={**os.environ, "PYTHONWARNINGS": "ignore"},
+    )
+    deadline = time.time() + 300
+    while not (killed_dir / "checkpoints" / "step000100.ckpt").exists():
+        assert process.poll() is None and time.time() < deadline, "no checkpoint appeared"
+        time.sleep(0.05)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    # a save interrupted by the kill leaves only a .partial file, never a torn last.ckpt
+    resumed = train(
+        config(
+            tmp_path / "resumed", *common, f"ckpt_path={killed_dir / 'checkpoints' / 'last.ckpt'}"
+        )
+    )
+    assert resumed["step"] == 400
+    straight, again = final_weights(tmp_path / "straight"), final_weights(tmp_path / "resumed")
+    for key in straight:
+        assert torch.equal(straight[key], again[key]), key

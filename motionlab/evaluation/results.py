@@ -75,3 +75,11 @@ def write_results(results: dict[str, Any], folder: str | Path) -> list[Path]:
                     [results["model"], metric, "average", *(f"{average[str(m)]:.6f}" for m in ms)]
                 )
     return [json_file, csv_file]
+
+
+def print_and_write(results: dict[str, Any], folder: str | Path) -> list[Path]:
+    """What every command ends with: the tables on the terminal, the files in its run folder."""
+    print(format_tables(results))
+    files = write_results(results, folder)
+    print("wrote " + ", ".join(str(f) for f in files))
+    return files
