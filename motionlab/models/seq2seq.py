@@ -82,7 +82,7 @@ class TFGRUCell(nn.Module):
     ) -> torch.Tensor:
         """One step from pre-projected inputs (B, 3H) and the state (B, H)."""
         h = self.hidden_size
-        products = products or CellProducts(self, deferred=False)
+        products = products or CellProducts(self)
         gates = torch.sigmoid(projected[:, : 2 * h] + products.gates(state))
         reset, update = gates[:, :h], gates[:, h:]
         candidate = torch.tanh(projected[:, 2 * h :] + products.candidate(reset * state))
@@ -95,13 +95,9 @@ class TFGRUCell(nn.Module):
 class CellProducts:
     """The two state products of a cell over one sequence (weight gradients deferred)."""
 
-    def __init__(self, cell: TFGRUCell, deferred: bool = True) -> None:
-        if deferred:
-            self.gates = RecurrentProduct(cell.gate_state_kernel)
-            self.candidate = RecurrentProduct(cell.candidate_state_kernel)
-        else:
-            self.gates = cell.gate_state_kernel.__rmatmul__
-            self.candidate = cell.candidate_state_kernel.__rmatmul__
+    def __init__(self, cell: TFGRUCell) -> None:
+        self.gates = RecurrentProduct(cell.gate_state_kernel)
+        self.candidate = RecurrentProduct(cell.candidate_state_kernel)
 
 
 class StackedGRU(nn.Module):
