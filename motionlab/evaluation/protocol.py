@@ -70,12 +70,19 @@ def evaluate_windows(
     paper's) and "mm" (mean per-joint position error of the 22 moving joints).
     """
     errors: dict[str, dict[str, torch.Tensor]] = {metric: {} for metric in METRICS}
-    for action, window in windows.items():
-        observed, future = window[:, :source_frames], window[:, source_frames:]
-        predicted = forecast_euler(observed, future.shape[1])
-        target = to_euler(future, normalization)
-        errors["euler"][action] = euler_error(predicted, target).mean(dim=0)
-        errors["mm"][action] = position_error(predicted, target).mean(dim=0)
+    if not windows:
+        return errors
+    # one forecast for every action's windows together: the model reads its weights once
+    actions = list(windows)
+    stacked = torch.cat([windows[a] for a in actions])
+    observed, future = stacked[:, :source_frames], stacked[:, source_frames:]
+    predicted = forecast_euler(observed, future.shape[1])
+    target = to_euler(future, normalization)
+    sizes = [len(windows[a]) for a in actions]
+    pairs = zip(actions, predicted.split(sizes), target.split(sizes), strict=True)
+    for action, action_predicted, action_target in pairs:
+        errors["euler"][action] = euler_error(action_predicted, action_target).mean(dim=0)
+        errors["mm"][action] = position_error(action_predicted, action_target).mean(dim=0)
     return errors
 
 
