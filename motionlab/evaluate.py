@@ -11,6 +11,7 @@ The table goes to the terminal; the files go to the Hydra run folder under outpu
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -27,29 +28,50 @@ from motionlab.evaluation.runner import evaluate_model
 from motionlab.lit import MotionForecaster
 
 
-def load_forecaster(cfg: DictConfig) -> tuple[nn.Module, MotionData, str | None]:
+@dataclass
+class Forecaster:
+    """A model to evaluate, the data to evaluate it on, and what the report groups it by."""
+
+    model: nn.Module
+    data: MotionData
+    name: str | None = None
+    row: str | None = None  # the paper row a checkpoint was trained for
+    trained_on: str = "all"  # "all" or the one action a single-action model knows
+
+
+def load_forecaster(cfg: DictConfig) -> Forecaster:
     """The model (``ckpt=...`` or ``model=...``) and the data to evaluate it on.
 
     A checkpoint brings its own model, statistics, actions and one-hot setting, so only
     the test subject's recordings are read.
     """
-    if cfg.ckpt:
-        module = load_checkpoint(to_absolute_path(str(cfg.ckpt)), cfg.device)
-        data = data_from_config(
-            cfg.data,
-            normalization=module.normalization,
-            with_train=False,
-            actions=module.hparams.actions,
-            one_hot=module.hparams.one_hot,
-        )
-        return module.model, data, f"{module.model.name} ({Path(str(cfg.ckpt)).name})"
-    return instantiate(cfg.model).to(cfg.device), data_from_config(cfg.data), None
+    if not cfg.ckpt:
+        return Forecaster(instantiate(cfg.model).to(cfg.device), data_from_config(cfg.data))
+    module = load_checkpoint(to_absolute_path(str(cfg.ckpt)), cfg.device)
+    actions = list(module.hparams.actions)
+    data = data_from_config(
+        cfg.data,
+        normalization=module.normalization,
+        with_train=False,
+        actions=actions,
+        one_hot=module.hparams.one_hot,
+    )
+    return Forecaster(
+        module.model,
+        data,
+        name=f"{module.model.name} ({Path(str(cfg.ckpt)).name})",
+        row=module.hparams.get("row"),
+        trained_on=actions[0] if len(actions) == 1 else "all",
+    )
 
 
 def evaluate(cfg: DictConfig) -> dict[str, Any]:
     """Evaluate what ``cfg`` names on the protocol; return the results."""
-    model, data, name = load_forecaster(cfg)
-    results = evaluate_model(model, data, horizon_ms=int(cfg.horizon_ms), name=name)
+    forecaster = load_forecaster(cfg)
+    results = evaluate_model(
+        forecaster.model, forecaster.data, horizon_ms=int(cfg.horizon_ms), name=forecaster.name
+    )
+    results["row"], results["trained_on"] = forecaster.row, forecaster.trained_on
     results["config"] = OmegaConf.to_container(cfg, resolve=True)
     return results
 

@@ -35,6 +35,7 @@ class MotionForecaster(L.LightningModule):
         lr_decay: float = 0.95,
         lr_decay_steps: int = 10_000,
         log_strip: bool = True,
+        row: str | None = None,
     ) -> None:
         super().__init__()
         self.save_hyperparameters()

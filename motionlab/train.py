@@ -51,6 +51,7 @@ def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
         normalization=data.normalization.state_dict(),
         actions=list(data.actions),
         one_hot=data.one_hot,
+        row=cfg.row,
         **OmegaConf.to_container(cfg.optim, resolve=True),
     )
     return datamodule, module

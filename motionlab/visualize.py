@@ -50,11 +50,12 @@ def forecast_positions(model, data: MotionData, action: str, window: int, horizo
 @hydra.main(version_base="1.3", config_path="../conf", config_name="visualize")
 @friendly_errors
 def main(cfg: DictConfig) -> None:
-    model, data, name = load_forecaster(cfg)
+    forecaster = load_forecaster(cfg)
     observed, truth, predicted = forecast_positions(
-        model, data, str(cfg.action), int(cfg.window), int(cfg.horizon_ms)
+        forecaster.model, forecaster.data, str(cfg.action), int(cfg.window), int(cfg.horizon_ms)
     )
-    title = f"{name or getattr(model, 'name', 'model')} — {cfg.action}, window {cfg.window}"
+    name = forecaster.name or getattr(forecaster.model, "name", "model")
+    title = f"{name} — {cfg.action}, window {cfg.window}"
     folder = Path(cfg.paths.run_dir)
     stem = f"{cfg.action}_{cfg.window}"
     strip = save_strip(folder / f"strip_{stem}.png", observed, truth, predicted, title=title)

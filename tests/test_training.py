@@ -108,6 +108,7 @@ def test_checkpoint_evaluates_without_training_data(tmp_path: Path) -> None:
     results = evaluate(cfg)
     assert results["ms"] == [80, 160, 320, 400, 560, 1000]
     assert len(results["actions"]) == 15
+    assert results["trained_on"] == "all" and results["row"] is None
 
 
 @pytest.mark.slow
