@@ -1,0 +1,54 @@
+"""The training stream: batch k is a pure function of (seed, k), drawn as the official code."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import torch
+from torch.utils.data import DataLoader
+
+from motionlab.data.sampling import TrainingWindows
+
+
+def sequences() -> list[np.ndarray]:
+    """Two recordings whose frames hold (recording id, frame index)."""
+    out = []
+    for k, n in enumerate((120, 3000)):
+        frames = np.zeros((n, 2), dtype=np.float32)
+        frames[:, 0], frames[:, 1] = k, np.arange(n)
+        out.append(frames)
+    return out
+
+
+def test_batch_is_a_pure_function_of_seed_and_step() -> None:
+    stream = TrainingWindows(sequences(), 60, 16, seed=3)
+    assert torch.equal(stream.batch(7), TrainingWindows(sequences(), 60, 16, seed=3).batch(7))
+    assert not torch.equal(stream.batch(7), stream.batch(8))
+    assert not torch.equal(stream.batch(7), TrainingWindows(sequences(), 60, 16, seed=4).batch(7))
+
+
+def test_windows_are_contiguous_and_start_after_frame_16() -> None:
+    stream = TrainingWindows(sequences(), 60, 16, seed=0)
+    for step in range(50):
+        batch = stream.batch(step)
+        assert batch.shape == (16, 60, 2)
+        first = batch[:, 0, 1]
+        lengths = torch.where(batch[:, 0, 0] == 0, 120, 3000)
+        assert torch.all(first >= 16) and torch.all(first < lengths - 60)
+        assert torch.equal(batch[:, :, 1] - first[:, None], torch.arange(60.0).expand(16, 60))
+
+
+def test_recordings_are_chosen_uniformly_not_by_length() -> None:
+    stream = TrainingWindows(sequences(), 60, 16, seed=0)
+    short = torch.cat([stream.batch(k)[:, 0, 0] for k in range(200)]).eq(0).float().mean()
+    assert 0.45 < short < 0.55  # by length it would be about 0.04
+
+
+def test_resumed_stream_and_workers_continue_the_same_sequence() -> None:
+    stream = TrainingWindows(sequences(), 60, 4, seed=1)
+    expected = [stream.batch(k) for k in range(5, 11)]
+    resumed = TrainingWindows(sequences(), 60, 4, seed=1, start_step=5)
+    assert all(torch.equal(a, b) for a, b in zip(expected, itertools.islice(resumed, 6)))
+    loader = DataLoader(resumed, batch_size=None, num_workers=2)
+    assert all(torch.equal(a, b) for a, b in zip(expected, itertools.islice(loader, 6)))
