@@ -49,6 +49,10 @@ def test_resumed_stream_and_workers_continue_the_same_sequence() -> None:
     stream = TrainingWindows(sequences(), 60, 4, seed=1)
     expected = [stream.batch(k) for k in range(5, 11)]
     resumed = TrainingWindows(sequences(), 60, 4, seed=1, start_step=5)
-    assert all(torch.equal(a, b) for a, b in zip(expected, itertools.islice(resumed, 6)))
+    assert all(
+        torch.equal(a, b) for a, b in zip(expected, itertools.islice(resumed, 6), strict=True)
+    )
     loader = DataLoader(resumed, batch_size=None, num_workers=2)
-    assert all(torch.equal(a, b) for a, b in zip(expected, itertools.islice(loader, 6)))
+    assert all(
+        torch.equal(a, b) for a, b in zip(expected, itertools.islice(loader, 6), strict=True)
+    )
