@@ -26,13 +26,27 @@ def plot_error_curves(
     figure, axes = plt.subplots(
         1, len(actions), figsize=(4 * len(actions), 3.4), sharey=True, squeeze=False
     )
+    palette = plt.get_cmap("tab20" if len(curves) > 10 else "tab10")
+    colours = {row: palette(i % palette.N) for i, row in enumerate(curves)}  # same in every panel
     for axis, action in zip(axes[0], actions, strict=True):
+        drawn = 0
         for row, per_action in curves.items():
             curve = per_action.get(action)
             if curve is None:
                 continue
             ms = [(k + 1) * FRAME_MS for k in range(len(curve))]
-            axis.plot(ms, curve, label=row, linewidth=1.6)
+            axis.plot(ms, curve, label=row, linewidth=1.6, color=colours[row])
+            drawn += 1
+        if not drawn:
+            axis.text(
+                0.5,
+                0.5,
+                "not evaluated",
+                ha="center",
+                va="center",
+                transform=axis.transAxes,
+                color="grey",
+            )
         axis.set_title(action)
         axis.set_xlabel("milliseconds")
         axis.grid(alpha=0.3)

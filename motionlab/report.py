@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from motionlab.data.h36m import ACTIONS
 from motionlab.plots import plot_error_curves
 from motionlab.reference import PAPER_MS, published, table_layout
 
@@ -98,6 +99,11 @@ def average_cell(
     return average, len(have)
 
 
+def _signed(difference: float) -> str:
+    """+0.05 / -0.05; a difference that rounds to zero shows as +0.00, never -0.00."""
+    return f"{round(difference, 2) or 0.0:+.2f}"
+
+
 def _fmt(cell: Cell | None, ms: int) -> str:
     if cell is None or cell.mean(ms) is None:
         return MISSING
@@ -131,11 +137,9 @@ def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
             ]
             lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
             for row in [*rows, *extra]:
-                if action == "average":
-                    ours, count = average_cell(
-                        cells, row, tuple(a for a in actions if a != "average")
-                    )
-                    label = f"{row} ({count} of {len(actions) - 1} actions)" if count else row
+                if action == "average":  # the paper's average is over all 15 actions
+                    ours, count = average_cell(cells, row, ACTIONS)
+                    label = f"{row} ({count} of {len(ACTIONS)} actions)" if count else row
                 else:
                     ours, label = cells.get((row, action)), row
                 theirs = paper.get((row, action))
@@ -143,7 +147,7 @@ def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
                 for ms in PAPER_MS:
                     mine = ours.mean(ms) if ours is not None else None
                     pub = theirs[ms] if theirs else None
-                    diffs.append(MISSING if mine is None or pub is None else f"{mine - pub:+.2f}")
+                    diffs.append(MISSING if mine is None or pub is None else _signed(mine - pub))
                     csv_rows.append(
                         [
                             table,

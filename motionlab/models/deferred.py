@@ -77,6 +77,11 @@ class RecurrentProduct:
 
     def __init__(self, weight: torch.Tensor) -> None:
         self.deferred = torch.is_grad_enabled() and weight.requires_grad
+        device = weight.device.type
+        if torch.is_autocast_enabled(device):
+            # autocast caches the low-precision copy of a leaf weight, but the alias below
+            # is not a leaf: cast once per sequence here rather than at every step
+            weight = weight.to(torch.get_autocast_dtype(device))
         if self.deferred:
             self.pairs = _Pairs()
             self.weight = _CollectWeightGrad.apply(weight, self.pairs)
