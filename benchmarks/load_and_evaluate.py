@@ -5,7 +5,8 @@
 Cold: a fresh, empty cache (the text of every recording is parsed). Cached: the same
 load again. Then the protocol for zero-velocity and running averages of 2 and 4 frames,
 all 1000 ms, from the cached data - the cost of `python -m motionlab.evaluate` after
-start-up. Each timing is the median of --repeats runs.
+start-up; and the protocol for a 1024-unit seq2seq GRU on every test window (1000 ms).
+Each timing is the median of --repeats runs.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from pathlib import Path
 
 from motionlab.data import load_motion_data
 from motionlab.evaluation.runner import evaluate_model
-from motionlab.models import RunningAverage
+from motionlab.models import RunningAverage, Seq2SeqGRU
 
 DEFAULT_DATA = Path(__file__).resolve().parents[2] / "shared/data/h3.6m.zip"
 
@@ -57,6 +58,9 @@ def main() -> None:
             return [evaluate_model(m, loaded, 1000) for m in baselines]
 
         together = timed(load_and_evaluate_all, args.repeats)
+        # a trained model costs what an untrained one of the same size costs
+        network = Seq2SeqGRU(data.width, 1024)
+        learned = timed(lambda: evaluate_model(network, data, 1000), args.repeats)
 
     print(f"data: {args.data} ({len(data.evaluable_actions)} evaluable actions)")
     print(f"{'step':<44} {'seconds':>8}")
@@ -64,6 +68,8 @@ def main() -> None:
     print(f"{'cached load':<44} {cached:8.2f}")
     print(f"{'evaluate 3 baselines (data in memory)':<44} {evaluation:8.2f}")
     print(f"{'cached load + evaluate 3 baselines':<44} {together:8.2f}")
+    windows = len(data.evaluable_actions) * 8
+    print(f"{f'evaluate 1024-unit seq2seq ({windows} windows x 25)':<44} {learned:8.2f}")
     print(
         f"cold / cached load: {cold / cached:.1f}x; target for cached load + 3 baselines: < 5 s "
         f"({'met' if together < 5 else 'NOT met'})"
