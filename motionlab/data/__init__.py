@@ -4,7 +4,6 @@ from motionlab.data.dataset import MotionData, load_motion_data
 from motionlab.data.h36m import ACTIONS, SequenceId
 from motionlab.data.normalization import Normalization
 from motionlab.data.reader import DataError
-from motionlab.data.release import default_data_path
 
 __all__ = [
     "ACTIONS",
@@ -12,6 +11,5 @@ __all__ = [
     "MotionData",
     "Normalization",
     "SequenceId",
-    "default_data_path",
     "load_motion_data",
 ]

@@ -17,14 +17,6 @@ from motionlab.data.reader import DataError, open_source
 
 log = logging.getLogger(__name__)
 
-DEFAULT_DATA_PATH = "data/h3.6m.zip"
-
-
-def default_data_path() -> str:
-    """``$MOTIONLAB_H36M`` if set, else ``data/h3.6m.zip`` under the working directory."""
-    return os.environ.get("MOTIONLAB_H36M") or DEFAULT_DATA_PATH
-
-
 @dataclass
 class Recordings:
     """Raw 50 Hz recordings (float32, frames x 99) by sequence, and the ones absent."""
