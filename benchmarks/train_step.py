@@ -6,8 +6,9 @@
 
 Every variant does one full training step (forward over 49 encoder + 10 decoder steps,
 MSE loss, backward, global-norm clip 5, SGD) on the same random windows, in this process,
-one after the other, repeated; the table gives the median ms/step, the ratio to the plain
-loop, GFLOP/s achieved and the fraction of a measured matrix-product peak for that dtype.
+timed round-robin (one step of each variant per round, so drift hits all alike); the table
+gives the median ms/step, the ratio to the plain loop, GFLOP/s achieved and the fraction
+of a measured matrix-product peak for that dtype.
 """
 
 from __future__ import annotations
@@ -105,6 +106,25 @@ def time_step(step: Callable[[], None], device: str, warmup: int, repeats: int) 
     return statistics.median(times)
 
 
+def interleaved(
+    steps: list[Callable[[], None]], device: str, warmup: int, repeats: int
+) -> list[float]:
+    """Median seconds of each step, timed round-robin so that drift on a shared machine
+    hits every variant alike."""
+    for step in steps:
+        for _ in range(warmup):
+            step()
+    times: list[list[float]] = [[] for _ in steps]
+    for _ in range(repeats):
+        for step, record in zip(steps, times, strict=True):
+            _sync(device)
+            start = time.perf_counter()
+            step()
+            _sync(device)
+            record.append(time.perf_counter() - start)
+    return [statistics.median(record) for record in times]
+
+
 def time_lightning(width: int, hidden: int, batch: int, steps: int, precision: str) -> float:
     """ms/step of the LightningModule inside a Trainer (its own loop, clip and logging)."""
     import lightning as L
@@ -178,11 +198,12 @@ def main() -> None:
         variants.append(
             ("motionlab + torch.compile, fp32", torch.compile(Seq2SeqGRU(width, hidden)), None)
         )
-    rows = []
-    for name, model, autocast in variants:
-        model.to(device)
-        seconds = time_step(make_step(model, window, autocast), device, args.warmup, args.repeats)
-        rows.append((name, seconds, autocast or torch.float32))
+    steps = [make_step(model.to(device), window, autocast) for _, model, autocast in variants]
+    times = interleaved(steps, device, args.warmup, args.repeats)
+    rows = [
+        (name, seconds, autocast or torch.float32)
+        for (name, _, autocast), seconds in zip(variants, times, strict=True)
+    ]
     if args.lightning and device == "cpu":
         for precision, dtype in (("32-true", torch.float32), ("bf16-mixed", bf16)):
             seconds = time_lightning(width, hidden, args.batch, args.repeats + 5, precision)
