@@ -11,7 +11,7 @@ from typing import Any
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig
 
-from motionlab.data import DataError, MotionData, Normalization, load_motion_data
+from motionlab.data import DataError, MotionData, load_motion_data
 from motionlab.data.cache import default_cache_dir
 from motionlab.data.synthetic import ensure_synthetic_release
 from motionlab.errors import ConfigError
@@ -33,23 +33,21 @@ def actions_of(cfg: DictConfig) -> str | list[str]:
     return cfg.actions if isinstance(cfg.actions, str) else [str(a) for a in cfg.actions]
 
 
-def data_from_config(
-    cfg: DictConfig,
-    normalization: Normalization | None = None,
-    with_train: bool = True,
-    actions: str | list[str] | None = None,
-    one_hot: bool | None = None,
-) -> MotionData:
-    """Load the data a ``data=...`` config group describes (``actions``/``one_hot`` win)."""
-    return load_motion_data(
-        path=data_path(cfg),
-        actions=actions if actions is not None else actions_of(cfg),
-        one_hot=bool(cfg.one_hot if one_hot is None else one_hot),
-        allow_missing=bool(cfg.allow_missing),
-        cache_dir=to_absolute_path(str(cfg.cache_dir)) if cfg.cache_dir else None,
-        normalization=normalization,
-        with_train=with_train,
-    )
+def data_arguments(cfg: DictConfig) -> dict[str, Any]:
+    """What a ``data=...`` group tells the loader (and the data module)."""
+    return {
+        "path": data_path(cfg),
+        "actions": actions_of(cfg),
+        "one_hot": bool(cfg.one_hot),
+        "allow_missing": bool(cfg.allow_missing),
+        "cache_dir": to_absolute_path(str(cfg.cache_dir)) if cfg.cache_dir else None,
+    }
+
+
+def data_from_config(cfg: DictConfig, **overrides: Any) -> MotionData:
+    """Load the data a ``data=...`` group describes; ``overrides`` (e.g. a checkpoint's
+    actions, one_hot, normalization, with_train=False) win over the group."""
+    return load_motion_data(**{**data_arguments(cfg), **overrides})
 
 
 def friendly_errors(task: Callable[..., Any]) -> Callable[..., Any]:

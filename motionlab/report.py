@@ -114,12 +114,17 @@ def _fmt(cell: Cell | None, ms: int) -> str:
 def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
     """The markdown report and the CSV rows (long format)."""
     cells = gather(runs)
+    return _tables(cells, len(runs))
+
+
+def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[list[str]]]:
+    """Markdown and CSV rows from gathered cells (``runs``: how many results went in)."""
     paper = published()
     our_rows = sorted({row for row, _ in cells})
     lines = [
         "# motionlab report",
         "",
-        f"{len(runs)} runs. Ours: mean Euler-angle error of the final checkpoint (mean ± std "
+        f"{runs} runs. Ours: mean Euler-angle error of the final checkpoint (mean ± std "
         "over seeds where several); paper: Martinez et al. 2017 as printed; "
         f"diff = ours - paper; {MISSING} = not run or not evaluable.",
         "",
@@ -180,10 +185,10 @@ def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
     return "\n".join(lines), csv_rows
 
 
-def curves_by_row(runs: list[dict[str, Any]]) -> dict[str, dict[str, list[float]]]:
+def curves_by_row(cells: dict[tuple[str, str], Cell]) -> dict[str, dict[str, list[float]]]:
     """Mean per-frame curve over seeds for each (row, action), for the figure."""
     curves: dict[str, dict[str, list[float]]] = defaultdict(dict)
-    for (row, action), cell in gather(runs).items():
+    for (row, action), cell in cells.items():
         if cell.curves:
             length = min(len(c) for c in cell.curves)
             curves[row][action] = [
@@ -200,13 +205,14 @@ def write_report(folder: Path, out: Path | None = None) -> list[Path]:
         )
     out = out or folder
     out.mkdir(parents=True, exist_ok=True)
-    markdown, csv_rows = build_report(runs)
+    cells = gather(runs)
+    markdown, csv_rows = _tables(cells, len(runs))
     print(markdown)
     (out / "report.md").write_text(markdown + "\n")
     with (out / "report.csv").open("w", newline="") as handle:
         csv.writer(handle).writerows(csv_rows)
     figure = plot_error_curves(
-        curves_by_row(runs),
+        curves_by_row(cells),
         FIGURE_ACTIONS,
         out / "figure3.png",
         title="Error vs time (Figure 3 layout)",

@@ -23,7 +23,7 @@ from hydra.utils import get_class, instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.checkpoint_io import AtomicCheckpointIO
-from motionlab.config import actions_of, data_from_config, data_path, friendly_errors
+from motionlab.config import actions_of, data_arguments, data_from_config, friendly_errors
 from motionlab.datamodule import MotionDataModule
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
@@ -33,11 +33,7 @@ from motionlab.lit import MotionForecaster
 def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
     """The data module and the LightningModule that ``cfg`` describes."""
     datamodule = MotionDataModule(
-        path=data_path(cfg.data),
-        actions=actions_of(cfg.data),
-        one_hot=bool(cfg.data.one_hot),
-        allow_missing=bool(cfg.data.allow_missing),
-        cache_dir=to_absolute_path(str(cfg.data.cache_dir)) if cfg.data.cache_dir else None,
+        **data_arguments(cfg.data),
         horizon_ms=int(cfg.data.horizon_ms),
         eval_horizon_ms=int(cfg.eval_horizon_ms),
         batch_size=int(cfg.batch_size),

@@ -111,8 +111,6 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     )
     fake_results(tmp_path / "2", "Residual (SA)", "walking", {"walking": 0.50})
     fake_results(tmp_path / "3", "Residual (SA)", "eating", {"eating": 0.60, "walking": 9.0})
-    (tmp_path / "4").mkdir()
-    (tmp_path / "4" / "results.json").write_text("{broken")
     markdown, rows = build_report(
         [json.loads(p.read_text()) for p in sorted(tmp_path.glob("[0-3]/results.json"))]
     )
@@ -133,7 +131,10 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
 
 def test_report_command_writes_files(tmp_path: Path) -> None:
     fake_results(tmp_path / "run", "Zero-velocity", "all", {"walking": 0.39, "smoking": 0.26})
-    files = write_report(tmp_path)
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "results.json").write_text("{broken")
+    files = write_report(tmp_path)  # the broken file is skipped with a warning, not fatal
+    assert "1 runs." in (tmp_path / "report.md").read_text()
     assert [f.name for f in files] == ["report.md", "report.csv", "figure3.png"]
     assert all(f.stat().st_size > 0 for f in files)
     header = next(csv.reader((tmp_path / "report.csv").open()))

@@ -17,6 +17,7 @@ from motionlab.data.reader import DataError, open_source
 
 log = logging.getLogger(__name__)
 
+
 @dataclass
 class Recordings:
     """Raw 50 Hz recordings (float32, frames x 99) by sequence, and the ones absent."""

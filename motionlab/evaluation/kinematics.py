@@ -9,10 +9,9 @@ from __future__ import annotations
 
 import torch
 
+from motionlab.data.h36m import GLOBAL_COLUMNS
 from motionlab.data.skeleton import MOVING_JOINTS, OFFSETS, PARENTS
 from motionlab.evaluation.angles import euler_to_rotmat, expmap_to_rotmat
-
-GLOBAL_COLUMNS = 6
 
 
 def positions_from_rotations(rotations: torch.Tensor, translation: torch.Tensor) -> torch.Tensor:

@@ -6,7 +6,7 @@ from collections.abc import Callable, Mapping, Sequence
 
 import torch
 
-from motionlab.data.h36m import FRAME_MS
+from motionlab.data.h36m import FRAME_MS, GLOBAL_COLUMNS
 from motionlab.data.normalization import Normalization
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
@@ -14,8 +14,6 @@ from motionlab.evaluation.kinematics import position_error
 
 #: Milliseconds reported by the paper (80-400) and by later work (560, 1000).
 REPORT_MS: tuple[int, ...] = (80, 160, 320, 400, 560, 1000)
-#: Columns 0..5 (global translation and rotation) never count.
-GLOBAL_COLUMNS = 6
 #: A ground-truth column that moves less than this over the evaluated frames is skipped.
 MIN_GT_STD = 1e-4
 
@@ -53,8 +51,9 @@ def to_euler(normalized: torch.Tensor, normalization: Normalization) -> torch.Te
 Forecaster = Callable[[torch.Tensor, int], torch.Tensor]
 
 
-#: The metrics every evaluation reports: Euler-angle error, and 3D joint error in mm.
-METRICS = ("euler", "mm")
+#: The metrics every evaluation reports (Euler-angle error, 3D joint error in mm) and the
+#: suffix of their keys in results.json ("actions", "actions_mm", ...).
+METRICS: dict[str, str] = {"euler": "", "mm": "_mm"}
 
 
 def evaluate_windows(

@@ -7,23 +7,24 @@ import json
 from pathlib import Path
 from typing import Any
 
-#: Key suffix in results.json -> (CSV metric name, title, number format)
-METRICS = {
-    "": ("euler", "Euler-angle error", "5.2f"),
-    "_mm": ("mm", "3D joint position error (mm)", "5.1f"),
-}
+from motionlab.evaluation.protocol import METRICS
+
+#: How each metric is shown: title and number format.
+SHOWN = {"euler": ("Euler-angle error", "5.2f"), "mm": ("3D joint position error (mm)", "5.1f")}
 
 
 def format_tables(results: dict[str, Any]) -> str:
     """Every metric's table, one after the other."""
     return "\n\n".join(
-        format_table(results, suffix) for suffix in METRICS if "actions" + suffix in results
+        format_table(results, metric)
+        for metric, suffix in METRICS.items()
+        if "actions" + suffix in results
     )
 
 
-def format_table(results: dict[str, Any], suffix: str = "") -> str:
+def format_table(results: dict[str, Any], metric: str = "euler") -> str:
     """Actions x milliseconds, then the average; missing actions say so in their row."""
-    _, title, number = METRICS[suffix]
+    suffix, (title, number) = METRICS[metric], SHOWN[metric]
     ms = results["ms"]
     rows = results["actions" + suffix]
     width = max([len(a) for a in [*rows, *results["missing_actions"], "average (15)"]])
@@ -60,7 +61,7 @@ def write_results(results: dict[str, Any], folder: str | Path) -> list[Path]:
     with csv_file.open("w", newline="") as handle:
         writer = csv.writer(handle)
         writer.writerow(["model", "metric", "action", *ms])
-        for suffix, (metric, _, _) in METRICS.items():
+        for metric, suffix in METRICS.items():
             if "actions" + suffix not in results:
                 continue
             for action, values in results["actions" + suffix].items():

@@ -13,6 +13,7 @@ from motionlab.data.h36m import FPS, FRAME_MS, TEST_SUBJECT
 from motionlab.data.normalization import Normalization
 from motionlab.data.windows import NUM_TEST_WINDOWS, SOURCE_FRAMES, SRNN_SEED
 from motionlab.evaluation.protocol import (
+    METRICS,
     MIN_GT_STD,
     PROTOCOL_NAME,
     REPORT_MS,
@@ -85,7 +86,7 @@ def evaluate_model(
         "source": data.source,
         "ms": reported,
     }
-    for metric, suffix in (("euler", ""), ("mm", "_mm")):
+    for metric, suffix in METRICS.items():
         picked = {action: pick_ms(curve, reported) for action, curve in curves[metric].items()}
         results["actions" + suffix] = {
             a: {str(m): v for m, v in p.items()} for a, p in picked.items()
