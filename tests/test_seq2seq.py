@@ -19,8 +19,8 @@ def unique_parameters(module: torch.nn.Module) -> int:
 def test_cell_is_the_tensorflow_gru_formula() -> None:
     cell = TFGRUCell(5, 7)
     x, h = torch.randn(3, 5), torch.randn(3, 7)
-    w_gates = torch.cat([cell.input_kernel[:, :14], cell.gate_state_kernel])  # [in+H, 2H]
-    w_cand = torch.cat([cell.input_kernel[:, 14:], cell.candidate_state_kernel])  # [in+H, H]
+    w_gates = torch.cat([cell.input_kernel[:, :14], cell.gate_state_weight.T])  # [in+H, 2H]
+    w_cand = torch.cat([cell.input_kernel[:, 14:], cell.candidate_state_weight.T])  # [in+H, H]
     r, u = torch.sigmoid(torch.cat([x, h], 1) @ w_gates + cell.bias[:14]).split(7, dim=1)
     c = torch.tanh(torch.cat([x, r * h], 1) @ w_cand + cell.bias[14:])
     assert torch.allclose(cell(x, h), u * h + (1 - u) * c, atol=1e-6)
@@ -31,11 +31,11 @@ def test_tensorflow_initialisation() -> None:
     h = 1024
     gate_bound = math.sqrt(6 / (54 + h + 2 * h))
     cand_bound = math.sqrt(6 / (54 + h + h))
-    gates = torch.cat([cell.input_kernel[:, : 2 * h].flatten(), cell.gate_state_kernel.flatten()])
+    gates = torch.cat([cell.input_kernel[:, : 2 * h].flatten(), cell.gate_state_weight.flatten()])
     assert gates.abs().max() <= gate_bound
     assert gates.std().item() == pytest.approx(gate_bound / math.sqrt(3), rel=0.01)
-    assert cell.candidate_state_kernel.abs().max() <= cand_bound
-    assert cell.candidate_state_kernel.std().item() == pytest.approx(
+    assert cell.candidate_state_weight.abs().max() <= cand_bound
+    assert cell.candidate_state_weight.std().item() == pytest.approx(
         cand_bound / math.sqrt(3), rel=0.01
     )
     assert torch.all(cell.bias[: 2 * h] == 1.0) and torch.all(cell.bias[2 * h :] == 0.0)

@@ -3,7 +3,7 @@
 Autograd gives a weight used at every one of T steps T separate outer-product gradients,
 each the size of the weight, and sums them one by one: for a 1024-unit GRU with a batch of
 16 that is memory traffic, not arithmetic, and it dominates a training step on a CPU.
-Here each step's backward only stores its (input, output-gradient) pair; once every step
+Here each step's backward only records its (input, output-gradient) pair; once every step
 is done the weight's gradient is one (T*B x H)^T (T*B x K) product. Same sum, other order.
 """
 
@@ -25,9 +25,8 @@ class _CollectWeightGrad(Function):
     """An alias of the weight whose backward runs after all its uses' backwards."""
 
     @staticmethod
-    def forward(ctx, weight: torch.Tensor, pairs: _Pairs) -> torch.Tensor:  # type: ignore[override]
-        ctx.pairs = pairs
-        ctx.weight_dtype = weight.dtype
+    def forward(ctx, weight: torch.Tensor, pairs: _Pairs, dtype: torch.dtype) -> torch.Tensor:  # type: ignore[override]
+        ctx.pairs, ctx.dtype = pairs, dtype
         ctx.set_materialize_grads(False)
         return weight.view_as(weight)
 
@@ -35,60 +34,54 @@ class _CollectWeightGrad(Function):
     def backward(ctx, _unused: torch.Tensor | None):  # type: ignore[override]
         pairs: _Pairs = ctx.pairs
         if not pairs.inputs:
-            return None, None
-        # under autocast the stored gradients may be bf16/fp16: the one product runs in the
-        # weight's own precision
-        inputs = torch.cat(pairs.inputs).to(ctx.weight_dtype)
-        grad = inputs.T @ torch.cat(pairs.grads).to(ctx.weight_dtype)
+            return None, None, None
+        # the one product runs in the precision the steps ran in (bf16 under autocast);
+        # the weight is (out, in), so its gradient is grads^T @ inputs
+        inputs = torch.cat(pairs.inputs).to(ctx.dtype)
+        grad = torch.cat(pairs.grads).to(ctx.dtype).T @ inputs
         pairs.inputs.clear()
         pairs.grads.clear()
-        return grad, None
+        return grad, None, None
 
 
-class _DeferredMatmul(Function):
-    """``x @ weight`` whose weight gradient is left to :class:`_CollectWeightGrad`."""
+def operand_layouts(weight: torch.Tensor, dtype: torch.dtype) -> tuple[torch.Tensor, torch.Tensor]:
+    """The right operands of ``x @ w.T`` (forward) and ``grad @ w`` (backward) for an
+    (out, in) weight, cast once per sequence to the precision the steps run in.
 
-    @staticmethod
-    def forward(
-        ctx,
-        x: torch.Tensor,
-        weight: torch.Tensor,
-        pairs: _Pairs,  # type: ignore[override]
-    ) -> torch.Tensor:
-        ctx.save_for_backward(x, weight)
-        ctx.pairs = pairs
-        return x @ weight
-
-    @staticmethod
-    def backward(ctx, grad: torch.Tensor):  # type: ignore[override]
-        x, weight = ctx.saved_tensors
-        if ctx.needs_input_grad[1]:
-            ctx.pairs.inputs.append(x)
-            ctx.pairs.grads.append(grad)
-        grad_x = grad @ weight.T.to(grad.dtype) if ctx.needs_input_grad[0] else None
-        return grad_x, None, None
+    No layout copies: measured with 16-row products of a 2048 x 1024 weight on the
+    project's CPU, fp32 (MKL) and bf16 (oneDNN) both run near their best on a transposed
+    view in the forward and the contiguous weight in the backward; a transposed copy made
+    per training step costs more than it saves.
+    """
+    with torch.no_grad():
+        cast = weight.to(dtype)
+    return cast.T, cast
 
 
-class RecurrentProduct:
-    """``x @ weight`` for every step of one sequence, weight gradient in one product.
+class DeferredWeight:
+    """One weight over the steps of one sequence: its product operands, cast and laid out
+    once, and the bookkeeping that turns the steps' backwards into one gradient product.
 
-    Make one per weight per forward pass; outside autograd it is a plain product.
+    Pass :attr:`handle` to every autograd Function that uses the weight (it orders the
+    final product after their backwards) and call :meth:`record` in their backward, as
+    :mod:`motionlab.models.gru_step` does.
     """
 
     def __init__(self, weight: torch.Tensor) -> None:
-        self.deferred = torch.is_grad_enabled() and weight.requires_grad
         device = weight.device.type
-        if torch.is_autocast_enabled(device):
-            # autocast caches the low-precision copy of a leaf weight, but the alias below
-            # is not a leaf: cast once per sequence here rather than at every step
-            weight = weight.to(torch.get_autocast_dtype(device))
-        if self.deferred:
-            self.pairs = _Pairs()
-            self.weight = _CollectWeightGrad.apply(weight, self.pairs)
-        else:
-            self.weight = weight
+        self.dtype = (
+            torch.get_autocast_dtype(device) if torch.is_autocast_enabled(device) else weight.dtype
+        )
+        self.forward_operand, self.backward_operand = operand_layouts(weight, self.dtype)
+        self.requires_grad = torch.is_grad_enabled() and weight.requires_grad
+        self._pairs = _Pairs()
+        self.handle = (
+            _CollectWeightGrad.apply(weight, self._pairs, self.dtype)
+            if self.requires_grad
+            else weight
+        )
 
-    def __call__(self, x: torch.Tensor) -> torch.Tensor:
-        if self.deferred:
-            return _DeferredMatmul.apply(x, self.weight, self.pairs)
-        return x @ self.weight
+    def record(self, x: torch.Tensor, grad: torch.Tensor) -> None:
+        """Keep one step's (input, output gradient) for the weight's gradient."""
+        self._pairs.inputs.append(x)
+        self._pairs.grads.append(grad)

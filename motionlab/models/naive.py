@@ -16,8 +16,8 @@ from motionlab.models.seq2seq import Seq2SeqGRU, TFGRUCell
 def naive_cell(cell: TFGRUCell, x: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
     """One TF GRU step from the concatenated kernels."""
     n = cell.hidden_size
-    gate_kernel = torch.cat([cell.input_kernel[:, : 2 * n], cell.gate_state_kernel])
-    candidate_kernel = torch.cat([cell.input_kernel[:, 2 * n :], cell.candidate_state_kernel])
+    gate_kernel = torch.cat([cell.input_kernel[:, : 2 * n], cell.gate_state_weight.T])
+    candidate_kernel = torch.cat([cell.input_kernel[:, 2 * n :], cell.candidate_state_weight.T])
     gates = torch.sigmoid(torch.cat([x, h], 1) @ gate_kernel + cell.bias[: 2 * n])
     reset, update = gates[:, :n], gates[:, n:]
     candidate = torch.tanh(torch.cat([x, reset * h], 1) @ candidate_kernel + cell.bias[2 * n :])

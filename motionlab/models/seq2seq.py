@@ -21,7 +21,8 @@ import torch
 from torch import nn
 
 from motionlab.errors import ConfigError
-from motionlab.models.deferred import RecurrentProduct
+from motionlab.models.deferred import DeferredWeight
+from motionlab.models.gru_step import tf_gru_step
 
 Init = Literal["tensorflow", "pytorch"]
 Decoding = Literal["sampling", "supervised"]
@@ -33,8 +34,11 @@ OUTPUT_INIT_RANGE = 0.04
 class TFGRUCell(nn.Module):
     """GRU cell in the TensorFlow formulation: h' = u*h + (1-u)*tanh(W[x; r*h] + b).
 
-    Kernels are stored split into their input and state rows, so the input part of many
-    steps can be computed in one matrix product (see :meth:`project_inputs`).
+    The TF kernels are stored split into their input and state rows, so the input part of
+    many steps can be computed in one matrix product (see :meth:`project_inputs`). The
+    state parts are stored transposed, (out, in) as in ``nn.Linear``: the layout in which
+    both the forward product and its backward run at full speed without a per-step copy
+    (:func:`motionlab.models.deferred.operand_layouts`).
     """
 
     def __init__(self, input_size: int, hidden_size: int, init: Init = "tensorflow") -> None:
@@ -42,10 +46,12 @@ class TFGRUCell(nn.Module):
         self.input_size, self.hidden_size = input_size, hidden_size
         # [reset | update | candidate] columns for the input rows
         self.input_kernel = nn.Parameter(torch.empty(input_size, 3 * hidden_size))
-        self.gate_state_kernel = nn.Parameter(torch.empty(hidden_size, 2 * hidden_size))
-        self.candidate_state_kernel = nn.Parameter(torch.empty(hidden_size, hidden_size))
+        # [reset | update] and candidate rows for the state columns, (out, in)
+        self.gate_state_weight = nn.Parameter(torch.empty(2 * hidden_size, hidden_size))
+        self.candidate_state_weight = nn.Parameter(torch.empty(hidden_size, hidden_size))
         self.bias = nn.Parameter(torch.empty(3 * hidden_size))
         self.reset_parameters(init)
+        self._register_load_state_dict_pre_hook(_upgrade_state_kernels)
 
     @torch.no_grad()
     def reset_parameters(self, init: Init = "tensorflow") -> None:
@@ -55,10 +61,14 @@ class TFGRUCell(nn.Module):
             fan_in = self.input_size + h
             gate_bound = math.sqrt(6.0 / (fan_in + 2 * h))
             candidate_bound = math.sqrt(6.0 / (fan_in + h))
+            # drawn in the TF (in, out) layout, so a seed gives the same weights as before
+            # the state parts were stored transposed
             self.input_kernel[:, : 2 * h].uniform_(-gate_bound, gate_bound)
-            self.gate_state_kernel.uniform_(-gate_bound, gate_bound)
+            self.gate_state_weight.copy_(torch.empty(h, 2 * h).uniform_(-gate_bound, gate_bound).T)
             self.input_kernel[:, 2 * h :].uniform_(-candidate_bound, candidate_bound)
-            self.candidate_state_kernel.uniform_(-candidate_bound, candidate_bound)
+            self.candidate_state_weight.copy_(
+                torch.empty(h, h).uniform_(-candidate_bound, candidate_bound).T
+            )
             self.bias[: 2 * h].fill_(1.0)
             self.bias[2 * h :].zero_()
         elif init == "pytorch":
@@ -81,23 +91,27 @@ class TFGRUCell(nn.Module):
         products: CellProducts | None = None,
     ) -> torch.Tensor:
         """One step from pre-projected inputs (B, 3H) and the state (B, H)."""
-        h = self.hidden_size
         products = products or CellProducts(self)
-        gates = torch.sigmoid(projected[:, : 2 * h] + products.gates(state))
-        reset, update = gates[:, :h], gates[:, h:]
-        candidate = torch.tanh(projected[:, 2 * h :] + products.candidate(reset * state))
-        return update * state + (1 - update) * candidate
+        return tf_gru_step(projected, state, products.gates, products.candidate)
 
     def forward(self, inputs: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
         return self.step(self.project_inputs(inputs), state)
+
+
+def _upgrade_state_kernels(state_dict: dict, prefix: str, *_args) -> None:
+    """Checkpoints written before the state kernels were stored (out, in) still load."""
+    for old, new in (("gate_state_kernel", "gate_state_weight"),
+                     ("candidate_state_kernel", "candidate_state_weight")):
+        if prefix + old in state_dict:
+            state_dict[prefix + new] = state_dict.pop(prefix + old).T.contiguous()
 
 
 class CellProducts:
     """The two state products of a cell over one sequence (weight gradients deferred)."""
 
     def __init__(self, cell: TFGRUCell) -> None:
-        self.gates = RecurrentProduct(cell.gate_state_kernel)
-        self.candidate = RecurrentProduct(cell.candidate_state_kernel)
+        self.gates = DeferredWeight(cell.gate_state_weight)
+        self.candidate = DeferredWeight(cell.candidate_state_weight)
 
 
 class StackedGRU(nn.Module):
@@ -118,9 +132,9 @@ class StackedGRU(nn.Module):
         self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
     ) -> list[torch.Tensor]:
         """Consume a (B, T, in) sequence; the first layer's inputs projected in one product."""
-        projected = self.cells[0].project_inputs(inputs)
-        for t in range(inputs.shape[1]):
-            states = self._step_projected(projected[:, t], states, products)
+        # unbind: indexing projected[:, t] would cost a full-size zero-filled gradient per step
+        for projected in self.cells[0].project_inputs(inputs).unbind(1):
+            states = self._step_projected(projected, states, products)
         return states
 
     def _step_projected(
