@@ -89,11 +89,11 @@ def tf_gru_step(
     candidate]; the state products use ``gate`` (2H x H) and ``candidate`` (H x H), (out, in).
     """
     if torch.is_grad_enabled() and (
-        gate.requires_grad or candidate.requires_grad or projected.requires_grad
+        gate.requires_grad
+        or candidate.requires_grad
+        or projected.requires_grad
         or state.requires_grad
     ):
-        return _TFGRUStep.apply(
-            projected, state, gate.handle, candidate.handle, gate, candidate
-        )
+        return _TFGRUStep.apply(projected, state, gate.handle, candidate.handle, gate, candidate)
     with torch.autocast(state.device.type, enabled=False):
         return _step(projected, state, gate, candidate)[0]

@@ -100,8 +100,10 @@ class TFGRUCell(nn.Module):
 
 def _upgrade_state_kernels(state_dict: dict, prefix: str, *_args) -> None:
     """Checkpoints written before the state kernels were stored (out, in) still load."""
-    for old, new in (("gate_state_kernel", "gate_state_weight"),
-                     ("candidate_state_kernel", "candidate_state_weight")):
+    for old, new in (
+        ("gate_state_kernel", "gate_state_weight"),
+        ("candidate_state_kernel", "candidate_state_weight"),
+    ):
         if prefix + old in state_dict:
             state_dict[prefix + new] = state_dict.pop(prefix + old).T.contiguous()
 
