@@ -12,6 +12,8 @@ from __future__ import annotations
 import torch
 from torch.autograd import Function
 
+from motionlab.models.packed import PackedWeight
+
 
 class _Pairs:
     """(input, output gradient) of every use of one weight in one forward pass."""
@@ -35,32 +37,34 @@ class _CollectWeightGrad(Function):
         pairs: _Pairs = ctx.pairs
         if not pairs.inputs:
             return None, None, None
-        # the one product runs in the precision the steps ran in (bf16 under autocast);
-        # the weight is (out, in), so its gradient is grads^T @ inputs
-        inputs = torch.cat(pairs.inputs).to(ctx.dtype)
-        grad = torch.cat(pairs.grads).to(ctx.dtype).T @ inputs
+        # the pairs are recorded in the precision the steps' products ran in (bf16 under
+        # autocast); the weight is (out, in), so its gradient is grads^T @ inputs
+        grad = torch.cat(pairs.grads).T @ torch.cat(pairs.inputs)
         pairs.inputs.clear()
         pairs.grads.clear()
         return grad, None, None
 
 
-def operand_layouts(weight: torch.Tensor, dtype: torch.dtype) -> tuple[torch.Tensor, torch.Tensor]:
-    """The right operands of ``x @ w.T`` (forward) and ``grad @ w`` (backward) for an
-    (out, in) weight, cast once per sequence to the precision the steps run in.
+class _Unpacked:
+    """``grad @ w`` on the contiguous weight."""
 
-    No layout copies: measured with 16-row products of a 2048 x 1024 weight on the
-    project's CPU, fp32 (MKL) and bf16 (oneDNN) both run near their best on a transposed
-    view in the forward and the contiguous weight in the backward; a transposed copy made
-    per training step costs more than it saves.
-    """
-    with torch.no_grad():
-        cast = weight.to(dtype)
-    return cast.T, cast
+    def __init__(self, weight: torch.Tensor) -> None:
+        self.weight = weight
+
+    def __call__(self, grad: torch.Tensor) -> torch.Tensor:
+        return grad @ self.weight
 
 
 class DeferredWeight:
-    """One weight over the steps of one sequence: its product operands, cast and laid out
-    once, and the bookkeeping that turns the steps' backwards into one gradient product.
+    """One (out, in) weight over the steps of one sequence: cast and packed once for the
+    forward products (``x @ w.T``) and, at the first backward, for the backward ones
+    (``grad @ w``), plus the bookkeeping that turns the steps' backwards into one
+    gradient product.
+
+    Packing for the backward needs the weight transposed, and a transposed copy is slow on
+    a CPU (fp32 2048 x 1024: ~7 ms, 15x a plain copy); measured side by side in whole
+    training steps, it pays in bf16 (1.74x vs 1.49x the plain loop) and loses in fp32
+    (1.14x vs 1.27x), so fp32 multiplies by the contiguous weight as it is.
 
     Pass :attr:`handle` to every autograd Function that uses the weight (it orders the
     final product after their backwards) and call :meth:`record` in their backward, as
@@ -72,7 +76,10 @@ class DeferredWeight:
         self.dtype = (
             torch.get_autocast_dtype(device) if torch.is_autocast_enabled(device) else weight.dtype
         )
-        self.forward_operand, self.backward_operand = operand_layouts(weight, self.dtype)
+        with torch.no_grad():
+            self._cast = weight.to(self.dtype)
+        self.forward = PackedWeight(self._cast)
+        self._backward: PackedWeight | None = None
         self.requires_grad = torch.is_grad_enabled() and weight.requires_grad
         self._pairs = _Pairs()
         self.handle = (
@@ -80,6 +87,13 @@ class DeferredWeight:
             if self.requires_grad
             else weight
         )
+
+    def backward(self, grad: torch.Tensor) -> torch.Tensor:
+        """``grad @ w``: the input gradient of one step's product."""
+        if self._backward is None:
+            packs = self.dtype == torch.bfloat16
+            self._backward = PackedWeight(self._cast.T) if packs else _Unpacked(self._cast)
+        return self._backward(grad)
 
     def record(self, x: torch.Tensor, grad: torch.Tensor) -> None:
         """Keep one step's (input, output gradient) for the weight's gradient."""

@@ -2,10 +2,15 @@
 
 Written with ordinary tensor operations, a step is about twenty autograd nodes, each with
 its own small allocation and kernel launch on (batch, 1024) tensors; at batch 16 on a CPU
-that bookkeeping costs as much as the arithmetic. Here the forward saves four tensors and
-the backward is the chain rule written out once, with the state products' weight
-gradients deferred to one product per sequence (:mod:`motionlab.models.deferred`).
-The numbers are those of the plain formulation (``tests/test_fast_path.py``).
+that bookkeeping costs as much as the arithmetic. Here the forward saves what the
+backward needs and the backward is the chain rule written out once, into one gradient
+buffer, with the state products' weight gradients deferred to one product per sequence
+(:mod:`motionlab.models.deferred`). The numbers are those of the plain formulation
+(``tests/test_fast_path.py``).
+
+Precision: the state and all elementwise work stay in the state's dtype (fp32 under
+bf16 autocast too); only the two state products run in the weights' compute dtype. No
+operation here is on autocast's lists, so autocast needs no special handling.
 """
 
 from __future__ import annotations
@@ -15,12 +20,8 @@ from torch.autograd import Function
 
 from motionlab.models.deferred import DeferredWeight
 
-
-def _affine(bias: torch.Tensor, x: torch.Tensor, weight: DeferredWeight) -> torch.Tensor:
-    """``bias + x @ weight.T`` in ``x``'s precision, the product in the weight's."""
-    if bias.dtype == x.dtype == weight.dtype:
-        return torch.addmm(bias, x, weight.forward_operand)
-    return (x.to(weight.dtype) @ weight.forward_operand).to(x.dtype).add_(bias)
+_tanh_backward = torch.ops.aten.tanh_backward.grad_input
+_sigmoid_backward = torch.ops.aten.sigmoid_backward.grad_input
 
 
 def _step(
@@ -28,13 +29,15 @@ def _step(
 ) -> tuple[torch.Tensor, ...]:
     h = state.shape[1]
     gate_inputs, candidate_inputs = projected.split([2 * h, h], dim=1)
-    gates = torch.sigmoid(_affine(gate_inputs, state, gate))
+    state_c = state.to(gate.dtype)
+    gates = torch.add(gate_inputs, gate.forward(state_c)).sigmoid_()
     reset, update = gates.chunk(2, dim=1)
-    reset_state = reset * state
-    cand = torch.tanh(_affine(candidate_inputs, reset_state, candidate))
-    # u*h + (1-u)*c, in two kernels
-    new_state = torch.addcmul(cand, update, state - cand)
-    return new_state, gates, cand, reset_state
+    reset_state_c = (reset * state).to(candidate.dtype)
+    cand = torch.add(candidate_inputs, candidate.forward(reset_state_c)).tanh_()
+    state_minus_cand = state - cand
+    # u*h + (1-u)*c
+    new_state = torch.addcmul(cand, update, state_minus_cand)
+    return new_state, state, state_c, gates, cand, reset_state_c, state_minus_cand
 
 
 class _TFGRUStep(Function):
@@ -48,35 +51,36 @@ class _TFGRUStep(Function):
         gate: DeferredWeight,
         candidate: DeferredWeight,
     ) -> torch.Tensor:
-        # products are cast explicitly (DeferredWeight.dtype); everything else stays in the
-        # state's precision whatever autocast would pick
-        with torch.autocast(state.device.type, enabled=False):
-            new_state, gates, cand, reset_state = _step(projected, state, gate, candidate)
-        ctx.save_for_backward(state, gates, cand, reset_state)
+        new_state, *saved = _step(projected, state, gate, candidate)
+        ctx.save_for_backward(*saved)
         ctx.weights = gate, candidate
-        ctx.projected_dtype = projected.dtype
         return new_state
 
     @staticmethod
     def backward(ctx, d_new: torch.Tensor):  # type: ignore[override]
-        state, gates, cand, reset_state = ctx.saved_tensors
+        state, state_c, gates, cand, reset_state_c, state_minus_cand = ctx.saved_tensors
         gate, candidate = ctx.weights
+        h = state.shape[1]
         reset, update = gates.chunk(2, dim=1)
-        d_update = d_new * (state - cand)
+        # d_projected = [d_gates | d_cand], written in place
+        d_projected = torch.empty(len(state), 3 * h, dtype=state.dtype, device=state.device)
+        d_gates, d_cand = d_projected.split([2 * h, h], dim=1)
+        d_reset, d_update = d_gates.chunk(2, dim=1)
         d_state = d_new * update
-        d_cand = torch.ops.aten.tanh_backward(d_new - d_state, cand)
-        d_reset_state = (d_cand.to(candidate.dtype) @ candidate.backward_operand).to(state.dtype)
-        d_gates = torch.ops.aten.sigmoid_backward(
-            torch.cat([d_reset_state * state, d_update], dim=1), gates
-        )
+        _tanh_backward(d_new - d_state, cand, grad_input=d_cand)
+        d_cand_c = d_cand.to(candidate.dtype)
+        d_reset_state = candidate.backward(d_cand_c)
+        torch.mul(d_reset_state, state, out=d_reset)
+        torch.mul(d_new, state_minus_cand, out=d_update)
+        _sigmoid_backward(d_gates, gates, grad_input=d_gates)
+        d_gates_c = d_gates.to(gate.dtype)
         if ctx.needs_input_grad[1]:
             d_state.addcmul_(d_reset_state, reset)
-            d_state += (d_gates.to(gate.dtype) @ gate.backward_operand).to(state.dtype)
+            d_state += gate.backward(d_gates_c)
         if gate.requires_grad:
-            gate.record(state, d_gates)
+            gate.record(state_c, d_gates_c)
         if candidate.requires_grad:
-            candidate.record(reset_state, d_cand)
-        d_projected = torch.cat([d_gates, d_cand], dim=1).to(ctx.projected_dtype)
+            candidate.record(reset_state_c, d_cand_c)
         return d_projected, d_state, None, None, None, None
 
 
@@ -88,6 +92,7 @@ def tf_gru_step(
     ``projected`` holds the input parts ``x W_x + b`` of all three, [reset | update |
     candidate]; the state products use ``gate`` (2H x H) and ``candidate`` (H x H), (out, in).
     """
+    projected = projected.to(state.dtype)
     if torch.is_grad_enabled() and (
         gate.requires_grad
         or candidate.requires_grad
@@ -95,5 +100,4 @@ def tf_gru_step(
         or state.requires_grad
     ):
         return _TFGRUStep.apply(projected, state, gate.handle, candidate.handle, gate, candidate)
-    with torch.autocast(state.device.type, enabled=False):
-        return _step(projected, state, gate, candidate)[0]
+    return _step(projected, state, gate, candidate)[0]

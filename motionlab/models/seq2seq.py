@@ -135,7 +135,9 @@ class StackedGRU(nn.Module):
     ) -> list[torch.Tensor]:
         """Consume a (B, T, in) sequence; the first layer's inputs projected in one product."""
         # unbind: indexing projected[:, t] would cost a full-size zero-filled gradient per step
-        for projected in self.cells[0].project_inputs(inputs).unbind(1):
+        # cast once here rather than at every step (a no-op unless under autocast)
+        all_projected = self.cells[0].project_inputs(inputs).to(states[0].dtype)
+        for projected in all_projected.unbind(1):
             states = self._step_projected(projected, states, products)
         return states
 
