@@ -1,10 +1,20 @@
-"""Weight gradients of a recurrent matrix product, accumulated over time in one product.
+"""A recurrent weight over one sequence: products with the big matrix on the left, and
+its gradient accumulated over time in one product.
 
-Autograd gives a weight used at every one of T steps T separate outer-product gradients,
-each the size of the weight, and sums them one by one: for a 1024-unit GRU with a batch of
-16 that is memory traffic, not arithmetic, and it dominates a training step on a CPU.
-Here each step's backward only records its (input, output-gradient) pair; once every step
-is done the weight's gradient is one (T*B x H)^T (T*B x K) product. Same sum, other order.
+Two things make a batch-16 recurrent step slow on a CPU, and both are about the 8 MB
+weight rather than the 16 rows multiplying it:
+
+* ``x @ W.T`` (16 x K times K x N) makes the GEMM repack the whole weight at every call.
+  ``W @ x.T`` (N x K times K x 16) streams the weight once as the left operand and is
+  about 1.8x faster (fp32, 59 steps of a 2048 x 1024 and a 1024 x 1024 weight on the
+  project's CPU: 63 -> 33 ms; bf16 26 -> 17 ms). The cell therefore works on
+  feature-major (features x batch) tensors, see :mod:`motionlab.models.gru_step`.
+  The backward's ``W.T @ g`` wants ``W.T`` contiguous: one transposed copy per sequence,
+  made at the first backward (~4 ms for both weights), where ``g @ W`` would cost more.
+* Autograd gives a weight used at T steps T separate outer-product gradients, each the
+  size of the weight, summed one by one: memory traffic, not arithmetic. Here each
+  step's backward records its (output gradient, input) pair and, once every step is
+  done, the gradient is one (N x T*B) (T*B x K) product. Same sum, other order.
 """
 
 from __future__ import annotations
@@ -12,23 +22,22 @@ from __future__ import annotations
 import torch
 from torch.autograd import Function
 
-from motionlab.models.packed import PackedWeight
-
 
 class _Pairs:
-    """(input, output gradient) of every use of one weight in one forward pass."""
+    """(output gradient, input) of every use of one weight in one forward pass, each
+    feature-major: (N, B) and (K, B)."""
 
     def __init__(self) -> None:
-        self.inputs: list[torch.Tensor] = []
         self.grads: list[torch.Tensor] = []
+        self.inputs: list[torch.Tensor] = []
 
 
 class _CollectWeightGrad(Function):
     """An alias of the weight whose backward runs after all its uses' backwards."""
 
     @staticmethod
-    def forward(ctx, weight: torch.Tensor, pairs: _Pairs, dtype: torch.dtype) -> torch.Tensor:  # type: ignore[override]
-        ctx.pairs, ctx.dtype = pairs, dtype
+    def forward(ctx, weight: torch.Tensor, pairs: _Pairs) -> torch.Tensor:  # type: ignore[override]
+        ctx.pairs = pairs
         ctx.set_materialize_grads(False)
         return weight.view_as(weight)
 
@@ -36,39 +45,22 @@ class _CollectWeightGrad(Function):
     def backward(ctx, _unused: torch.Tensor | None):  # type: ignore[override]
         pairs: _Pairs = ctx.pairs
         if not pairs.inputs:
-            return None, None, None
-        # the pairs are recorded in the precision the steps' products ran in (bf16 under
-        # autocast); the weight is (out, in), so its gradient is grads^T @ inputs
-        grad = torch.cat(pairs.grads).T @ torch.cat(pairs.inputs)
-        pairs.inputs.clear()
+            return None, None
+        # recorded in the precision the steps' products ran in (bf16 under autocast);
+        # autograd casts the result to the weight's dtype
+        grad = torch.cat(pairs.grads, dim=1) @ torch.cat(pairs.inputs, dim=1).T
         pairs.grads.clear()
-        return grad, None, None
-
-
-class _Unpacked:
-    """``grad @ w`` on the contiguous weight."""
-
-    def __init__(self, weight: torch.Tensor) -> None:
-        self.weight = weight
-
-    def __call__(self, grad: torch.Tensor) -> torch.Tensor:
-        return grad @ self.weight
+        pairs.inputs.clear()
+        return grad, None
 
 
 class DeferredWeight:
-    """One (out, in) weight over the steps of one sequence: cast and packed once for the
-    forward products (``x @ w.T``) and, at the first backward, for the backward ones
-    (``grad @ w``), plus the bookkeeping that turns the steps' backwards into one
-    gradient product.
-
-    Packing for the backward needs the weight transposed, and a transposed copy is slow on
-    a CPU (fp32 2048 x 1024: ~7 ms, 15x a plain copy); measured side by side in whole
-    training steps, it pays in bf16 (1.74x vs 1.49x the plain loop) and loses in fp32
-    (1.14x vs 1.27x), so fp32 multiplies by the contiguous weight as it is.
+    """One (out, in) weight over the steps of one sequence, cast once to the precision the
+    products run in (autocast's, if on).
 
     Pass :attr:`handle` to every autograd Function that uses the weight (it orders the
-    final product after their backwards) and call :meth:`record` in their backward, as
-    :mod:`motionlab.models.gru_step` does.
+    final gradient product after their backwards) and call :meth:`record` in their
+    backward, as :mod:`motionlab.models.gru_step` does.
     """
 
     def __init__(self, weight: torch.Tensor) -> None:
@@ -77,25 +69,30 @@ class DeferredWeight:
             torch.get_autocast_dtype(device) if torch.is_autocast_enabled(device) else weight.dtype
         )
         with torch.no_grad():
-            self._cast = weight.to(self.dtype)
-        self.forward = PackedWeight(self._cast)
-        self._backward: PackedWeight | None = None
+            self._weight = weight.to(self.dtype)
+        self._transposed: torch.Tensor | None = None
         self.requires_grad = torch.is_grad_enabled() and weight.requires_grad
         self._pairs = _Pairs()
-        self.handle = (
-            _CollectWeightGrad.apply(weight, self._pairs, self.dtype)
-            if self.requires_grad
-            else weight
-        )
+        self.handle = weight
+        if self.requires_grad:
+            self.handle = _CollectWeightGrad.apply(weight, self._pairs)
 
-    def backward(self, grad: torch.Tensor) -> torch.Tensor:
-        """``grad @ w``: the input gradient of one step's product."""
-        if self._backward is None:
-            packs = self.dtype == torch.bfloat16
-            self._backward = PackedWeight(self._cast.T) if packs else _Unpacked(self._cast)
-        return self._backward(grad)
+    def cast(self, x: torch.Tensor) -> torch.Tensor:
+        """``x`` in the products' precision (itself when that is its own)."""
+        return x.to(self.dtype)
 
-    def record(self, x: torch.Tensor, grad: torch.Tensor) -> None:
-        """Keep one step's (input, output gradient) for the weight's gradient."""
-        self._pairs.inputs.append(x)
+    def times(self, x: torch.Tensor) -> torch.Tensor:
+        """``W @ x`` for feature-major (in, B) ``x`` already :meth:`cast`."""
+        return self._weight @ x
+
+    def transposed_times(self, grad: torch.Tensor) -> torch.Tensor:
+        """``W.T @ grad`` for feature-major (out, B) ``grad`` already :meth:`cast`: a step's
+        input gradient."""
+        if self._transposed is None:
+            self._transposed = self._weight.T.contiguous()
+        return self._transposed @ grad
+
+    def record(self, grad: torch.Tensor, x: torch.Tensor) -> None:
+        """Keep one step's (output gradient, input), both :meth:`cast`, for the gradient."""
         self._pairs.grads.append(grad)
+        self._pairs.inputs.append(x)
