@@ -58,3 +58,33 @@ def test_mixed_precision_runs_and_stays_close_to_fp32() -> None:
     full, mixed = grads(False), grads(True)
     assert mixed.dtype == torch.float32 and torch.isfinite(mixed).all()
     assert torch.nn.functional.cosine_similarity(full, mixed, dim=0) > 0.99
+
+
+def test_fp32_training_step_matches_the_plain_loop_at_full_size() -> None:
+    """The paper's size in fp32: feature-major products and deferred weight gradients
+    change only the order of the sums, so loss and gradients agree to float rounding."""
+    torch.manual_seed(0)
+    model = Seq2SeqGRU(69, 1024)
+    window = torch.randn(16, 60, 69)
+    observed, targets = window[:, :50], window[:, 50:]
+
+    def loss_and_grads(forward):
+        model.zero_grad()
+        loss = ((forward(model, observed, 10) - targets) ** 2).mean()
+        loss.backward()
+        return loss.detach(), torch.cat([p.grad.flatten() for p in model.parameters()])
+
+    fast_loss, fast = loss_and_grads(Seq2SeqGRU.forward)
+    plain_loss, plain = loss_and_grads(naive_forward)
+    assert torch.allclose(fast_loss, plain_loss, rtol=1e-5)
+    assert torch.allclose(fast, plain, rtol=1e-3, atol=1e-6 * plain.abs().max().item())
+    assert plain.abs().max() > 0
+
+
+def test_inference_computes_what_training_computes() -> None:
+    torch.manual_seed(0)
+    model = Seq2SeqGRU(12, 32, num_layers=2).double()
+    observed = torch.randn(3, 50, 12, dtype=torch.float64)
+    with torch.no_grad():
+        inferred = model(observed, 7)
+    assert torch.allclose(inferred, model(observed, 7).detach(), rtol=1e-12)

@@ -110,3 +110,38 @@ def test_supervised_decoding_feeds_ground_truth() -> None:
     sampler = Seq2SeqGRU(6, 8, decoding="sampling")
     sampler.load_state_dict(model.state_dict())
     assert torch.equal(model(observed, 3), sampler(observed, 3))
+
+
+def test_checkpoints_with_the_old_state_kernel_layout_still_load() -> None:
+    """State kernels used to be stored (in, out) under *_kernel names; such checkpoints
+    must load into the (out, in) parameters and predict the same frames."""
+    torch.manual_seed(0)
+    model = Seq2SeqGRU(6, 8)
+    old = {}
+    for key, value in model.state_dict().items():
+        for name in ("gate_state", "candidate_state"):
+            if key.endswith(f"{name}_weight"):
+                key, value = key.replace(f"{name}_weight", f"{name}_kernel"), value.T.clone()
+        old[key] = value
+    assert any(key.endswith("gate_state_kernel") for key in old)
+    restored = Seq2SeqGRU(6, 8)
+    restored.load_state_dict(old)
+    observed = torch.randn(2, 50, 6)
+    assert torch.equal(restored(observed, 3), model(observed, 3))
+
+
+def test_a_seed_draws_the_same_weights_as_the_tensorflow_layout() -> None:
+    """Storing the state kernels transposed did not change which weights a seed gives:
+    they are the TF-layout draws, in the TF order, transposed."""
+    torch.manual_seed(7)
+    cell = TFGRUCell(5, 4)
+    torch.manual_seed(7)
+    gate_bound, cand_bound = math.sqrt(6 / (5 + 4 + 8)), math.sqrt(6 / (5 + 4 + 4))
+    inputs = torch.empty(5, 12)
+    inputs[:, :8].uniform_(-gate_bound, gate_bound)
+    gate_state = torch.empty(4, 8).uniform_(-gate_bound, gate_bound)
+    inputs[:, 8:].uniform_(-cand_bound, cand_bound)
+    candidate_state = torch.empty(4, 4).uniform_(-cand_bound, cand_bound)
+    assert torch.equal(cell.input_kernel, inputs)
+    assert torch.equal(cell.gate_state_weight, gate_state.T)
+    assert torch.equal(cell.candidate_state_weight, candidate_state.T)

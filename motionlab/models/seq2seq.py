@@ -134,10 +134,12 @@ class StackedGRU(nn.Module):
         self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
     ) -> list[torch.Tensor]:
         """Consume a (B, T, in) sequence; the first layer's inputs projected in one product."""
-        # unbind: indexing projected[:, t] would cost a full-size zero-filled gradient per step
-        # cast once here rather than at every step (a no-op unless under autocast)
-        all_projected = self.cells[0].project_inputs(inputs).to(states[0].dtype)
-        for projected in all_projected.unbind(1):
+        # time-major, so each step's slice is contiguous; in the state's precision even
+        # under autocast (a small product; a bf16 result would only be cast back per step)
+        with torch.autocast(inputs.device.type, enabled=False):
+            all_projected = self.cells[0].project_inputs(inputs.transpose(0, 1).to(states[0]))
+        # unbind: indexing projected[t] would cost a full-size zero-filled gradient per step
+        for projected in all_projected.unbind(0):
             states = self._step_projected(projected, states, products)
         return states
 
