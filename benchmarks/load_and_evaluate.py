@@ -5,7 +5,9 @@
 Cold: a fresh, empty cache (the text of every recording is parsed). Cached: the same
 load again. Then the protocol for zero-velocity and running averages of 2 and 4 frames,
 all 1000 ms, from the cached data - the cost of `python -m motionlab.evaluate` after
-start-up; and the protocol for a 1024-unit seq2seq GRU on every test window (1000 ms).
+start-up; and the protocol for a 1024-unit seq2seq GRU on every test window (1000 ms),
+of the data given and of a small synthetic release with all 15 actions (120 windows,
+the full protocol; the shared copy has test recordings for 11).
 Each timing is the median of --repeats runs.
 """
 
@@ -20,6 +22,7 @@ import time
 from pathlib import Path
 
 from motionlab.data import load_motion_data
+from motionlab.data.synthetic import write_synthetic_release
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.models import RunningAverage, Seq2SeqGRU
 
@@ -61,6 +64,13 @@ def main() -> None:
         # a trained model costs what an untrained one of the same size costs
         network = Seq2SeqGRU(data.width, 1024)
         learned = timed(lambda: evaluate_model(network, data, 1000), args.repeats)
+        full = load_motion_data(
+            write_synthetic_release(Path(cache) / "synthetic", subjects=(1, 5)),
+            allow_missing=True,
+            cache_dir=cache,
+        )
+        network_full = Seq2SeqGRU(full.width, 1024)  # its own never-moving columns
+        learned_full = timed(lambda: evaluate_model(network_full, full, 1000), args.repeats)
 
     print(f"data: {args.data} ({len(data.evaluable_actions)} evaluable actions)")
     print(f"{'step':<44} {'seconds':>8}")
@@ -70,9 +80,13 @@ def main() -> None:
     print(f"{'cached load + evaluate 3 baselines':<44} {together:8.2f}")
     windows = len(data.evaluable_actions) * 8
     print(f"{f'evaluate 1024-unit seq2seq ({windows} windows x 25)':<44} {learned:8.2f}")
+    full_windows = len(full.evaluable_actions) * 8
+    label = f"same, synthetic release ({full_windows} windows x 25)"
+    print(f"{label:<44} {learned_full:8.2f}")
     print(
         f"cold / cached load: {cold / cached:.1f}x; target for cached load + 3 baselines: < 5 s "
-        f"({'met' if together < 5 else 'NOT met'})"
+        f"({'met' if together < 5 else 'NOT met'}); target for the full protocol of a "
+        f"trained model: < 1 s ({'met' if learned_full < 1 else 'NOT met'})"
     )
 
 

@@ -3,7 +3,11 @@
     python benchmarks/train_step.py                 # CPU, fp32 and bf16, batch 16, 1024 units
     python benchmarks/train_step.py --device cuda   # on a GPU
     python benchmarks/train_step.py --lightning     # also time the LightningModule in a Trainer
+    python benchmarks/train_step.py --compile       # also try torch.compile
 
+Variants: the plain nn.GRUCell loop a straightforward port writes (the reference for
+every ratio); the same TF-formulation model ported step by step with autograd doing the
+rest (motionlab.models.naive); the project's Seq2SeqGRU in fp32 and under bf16 autocast.
 Every variant does one full training step (forward over 49 encoder + 10 decoder steps,
 MSE loss, backward, global-norm clip 5, SGD) on the same random windows, in this process,
 timed round-robin (one step of each variant per round, so drift hits all alike); the table
@@ -22,6 +26,7 @@ import torch
 from torch import nn
 
 from motionlab.models import Seq2SeqGRU
+from motionlab.models.naive import naive_forward
 
 SOURCE, TARGET = 50, 10
 
@@ -46,6 +51,13 @@ class PlainSeq2Seq(nn.Module):
         return torch.stack(outputs, 1)
 
 
+class NaivePort(Seq2SeqGRU):
+    """The project's model, computed the way a direct port of the official code reads."""
+
+    def forward(self, observed: torch.Tensor, future_frames: int, targets=None) -> torch.Tensor:
+        return naive_forward(self, observed, future_frames, targets)
+
+
 def step_flops(batch: int, width: int, hidden: int) -> float:
     """Matrix-product FLOPs of one training step (backward counted as twice the forward)."""
     gru = 2 * batch * (width + hidden) * 3 * hidden  # one GRU step
@@ -54,17 +66,20 @@ def step_flops(batch: int, width: int, hidden: int) -> float:
 
 
 def matmul_peak(device: str, dtype: torch.dtype, rows: int, size: int = 2048) -> float:
-    """GFLOP/s of a (rows x size) @ (size x size) product, the best of several runs."""
+    """GFLOP/s of a (rows x size) by (size x size) product, the best of several runs and of
+    both operand orders (x @ W and W @ x.T: at few rows the second is much faster on a CPU).
+    """
     a = torch.randn(rows, size, device=device, dtype=dtype)
     b = torch.randn(size, size, device=device, dtype=dtype)
     best = float("inf")
-    for _ in range(20 if rows < size else 5):
-        _sync(device)
-        start = time.perf_counter()
-        for _ in range(10):
-            a @ b
-        _sync(device)
-        best = min(best, (time.perf_counter() - start) / 10)
+    for product in (lambda: a @ b, lambda: b @ a.T):
+        for _ in range(20 if rows < size else 5):
+            _sync(device)
+            start = time.perf_counter()
+            for _ in range(10):
+                product()
+            _sync(device)
+            best = min(best, (time.perf_counter() - start) / 10)
     return 2 * rows * size * size / best / 1e9
 
 
@@ -179,10 +194,15 @@ def main() -> None:
     parser.add_argument("--hidden", type=int, default=1024)
     parser.add_argument("--width", type=int, default=54 + 15, help="54 pose + 15 label columns")
     parser.add_argument("--batch", type=int, default=16)
-    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--repeats", type=int, default=11)
     parser.add_argument("--warmup", type=int, default=2)
     parser.add_argument("--lightning", action="store_true", help="also time the Trainer loop")
     parser.add_argument("--compile", action="store_true", help="also try torch.compile")
+    parser.add_argument(
+        "--compile-mode",
+        default=None,
+        help="torch.compile mode, e.g. reduce-overhead (CUDA graphs on a GPU)",
+    )
     args = parser.parse_args()
     device, width, hidden = args.device, args.width, args.hidden
     torch.manual_seed(0)
@@ -191,13 +211,14 @@ def main() -> None:
 
     variants: list[tuple[str, nn.Module, torch.dtype | None]] = [
         ("plain loop (nn.GRUCell), fp32", PlainSeq2Seq(width, hidden), None),
+        ("naive TF-cell port, fp32", NaivePort(width, hidden), None),
         ("motionlab Seq2SeqGRU, fp32", Seq2SeqGRU(width, hidden), None),
         ("motionlab Seq2SeqGRU, bf16 autocast", Seq2SeqGRU(width, hidden), bf16),
     ]
     if args.compile:
-        variants.append(
-            ("motionlab + torch.compile, fp32", torch.compile(Seq2SeqGRU(width, hidden)), None)
-        )
+        compiled = torch.compile(Seq2SeqGRU(width, hidden), mode=args.compile_mode)
+        label = f"motionlab + torch.compile({args.compile_mode or 'default'}), fp32"
+        variants.append((label, compiled, None))
     steps = [make_step(model.to(device), window, autocast) for _, model, autocast in variants]
     times = interleaved(steps, device, args.warmup, args.repeats)
     rows = [

@@ -158,3 +158,49 @@ def test_resume_after_sigkill_matches_an_uninterrupted_run(tmp_path: Path) -> No
     straight, again = final_weights(tmp_path / "straight"), final_weights(tmp_path / "resumed")
     for key in straight:
         assert torch.equal(straight[key], again[key]), key
+
+
+def test_gradients_are_clipped_and_the_norm_before_clipping_is_logged() -> None:
+    import lightning as L
+    from torch.utils.data import DataLoader
+
+    from motionlab.lit import MotionForecaster
+
+    width, lr, clip = 6, 0.01, 1e-3
+    module = MotionForecaster(
+        model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": 8},
+        input_size=width,
+        normalization={"mean": [0.0] * 99, "std": [1.0] * 99, "dims_to_use": list(range(width))},
+        actions=["walking"],
+        one_hot=False,
+        log_strip=False,
+        lr=lr,
+    )
+
+    class Watch(L.Callback):
+        def on_before_optimizer_step(self, trainer, pl_module, optimizer) -> None:
+            grads = [p.grad for p in pl_module.parameters()]
+            self.norm = torch.linalg.vector_norm(torch.cat([g.flatten() for g in grads]))
+            self.before = [p.detach().clone() for p in pl_module.parameters()]
+
+    watch = Watch()
+    trainer = L.Trainer(
+        max_steps=1,
+        accelerator="cpu",
+        logger=False,
+        enable_checkpointing=False,
+        enable_progress_bar=False,
+        enable_model_summary=False,
+        gradient_clip_val=clip,
+        limit_val_batches=0,
+        callbacks=[watch],
+    )
+    torch.manual_seed(0)
+    trainer.fit(module, DataLoader([torch.randn(4, 60, width)], batch_size=None))
+    logged = trainer.callback_metrics["train/grad_norm"]
+    assert watch.norm > 10 * clip  # so that clipping had work to do
+    assert torch.allclose(logged, watch.norm, rtol=1e-5)
+    update = torch.cat(
+        [(b - p.detach()).flatten() for b, p in zip(watch.before, module.parameters(), strict=True)]
+    )
+    assert torch.linalg.vector_norm(update).item() == pytest.approx(lr * clip, rel=1e-4)
