@@ -57,6 +57,9 @@ def test_mixed_precision_runs_and_stays_close_to_fp32() -> None:
 
     full, mixed = grads(False), grads(True)
     assert mixed.dtype == torch.float32 and torch.isfinite(mixed).all()
+    # the products really ran in bf16 (about 3 significant digits)...
+    assert (mixed - full).norm() > 1e-4 * full.norm()
+    # ...and nothing else was lost
     assert torch.nn.functional.cosine_similarity(full, mixed, dim=0) > 0.99
 
 
