@@ -6,8 +6,8 @@
     python benchmarks/train_step.py --compile       # also try torch.compile
 
 Variants: the plain nn.GRUCell loop a straightforward port writes (the reference for
-every ratio); the same TF-formulation model ported step by step with autograd doing the
-rest (motionlab.models.naive); the project's Seq2SeqGRU in fp32 and under bf16 autocast.
+every ratio); the project's Seq2SeqGRU in fp32 and under bf16 autocast; optionally
+torch.compile of it and the LightningModule inside a Trainer (timed after the others).
 Every variant does one full training step (forward over 49 encoder + 10 decoder steps,
 MSE loss, backward, global-norm clip 5, SGD) on the same random windows, in this process,
 timed round-robin (one step of each variant per round, so drift hits all alike); the table
@@ -18,6 +18,7 @@ of a measured matrix-product peak for that dtype.
 from __future__ import annotations
 
 import argparse
+import copy
 import statistics
 import time
 from collections.abc import Callable
@@ -26,7 +27,6 @@ import torch
 from torch import nn
 
 from motionlab.models import Seq2SeqGRU
-from motionlab.models.naive import naive_forward
 
 SOURCE, TARGET = 50, 10
 
@@ -49,13 +49,6 @@ class PlainSeq2Seq(nn.Module):
             frame = frame + self.output(h)
             outputs.append(frame)
         return torch.stack(outputs, 1)
-
-
-class NaivePort(Seq2SeqGRU):
-    """The project's model, computed the way a direct port of the official code reads."""
-
-    def forward(self, observed: torch.Tensor, future_frames: int, targets=None) -> torch.Tensor:
-        return naive_forward(self, observed, future_frames, targets)
 
 
 def step_flops(batch: int, width: int, hidden: int) -> float:
@@ -106,6 +99,19 @@ def make_step(
         optimizer.step()
 
     return step
+
+
+def gradient_difference(eager: nn.Module, other: nn.Module, window: torch.Tensor) -> float:
+    """Relative difference of one step's gradients: a speed-up must not change them."""
+
+    def grads(model: nn.Module) -> torch.Tensor:
+        model.zero_grad()
+        ((model(window[:, :SOURCE], TARGET) - window[:, SOURCE:]) ** 2).mean().backward()
+        parameters = getattr(model, "_orig_mod", model).parameters()
+        return torch.cat([p.grad.flatten() for p in parameters])  # fails on a missing gradient
+
+    reference = grads(eager)
+    return ((grads(other) - reference).norm() / reference.norm()).item()
 
 
 def time_step(step: Callable[[], None], device: str, warmup: int, repeats: int) -> float:
@@ -211,12 +217,14 @@ def main() -> None:
 
     variants: list[tuple[str, nn.Module, torch.dtype | None]] = [
         ("plain loop (nn.GRUCell), fp32", PlainSeq2Seq(width, hidden), None),
-        ("naive TF-cell port, fp32", NaivePort(width, hidden), None),
         ("motionlab Seq2SeqGRU, fp32", Seq2SeqGRU(width, hidden), None),
         ("motionlab Seq2SeqGRU, bf16 autocast", Seq2SeqGRU(width, hidden), bf16),
     ]
     if args.compile:
-        compiled = torch.compile(Seq2SeqGRU(width, hidden), mode=args.compile_mode)
+        eager = Seq2SeqGRU(width, hidden).to(device)
+        compiled = torch.compile(copy.deepcopy(eager), mode=args.compile_mode)
+        difference = gradient_difference(eager, compiled, window)
+        print(f"torch.compile: gradients differ from eager by {difference:.1e} (relative)")
         label = f"motionlab + torch.compile({args.compile_mode or 'default'}), fp32"
         variants.append((label, compiled, None))
     steps = [make_step(model.to(device), window, autocast) for _, model, autocast in variants]

@@ -91,3 +91,25 @@ def test_inference_computes_what_training_computes() -> None:
     with torch.no_grad():
         inferred = model(observed, 7)
     assert torch.allclose(inferred, model(observed, 7).detach(), rtol=1e-12)
+
+
+def test_torch_compile_keeps_every_gradient() -> None:
+    """Compiling must not trace the step: its weight gradients come from side effects a
+    traced graph drops (the state kernels then got no gradient at all)."""
+    import copy
+
+    torch.manual_seed(0)
+    model = Seq2SeqGRU(8, 16)
+    compiled = torch.compile(copy.deepcopy(model), backend="aot_eager")
+    window = torch.randn(2, 60, 8)
+
+    def grads(forward, parameters):
+        loss = ((forward(window[:, :50], 10) - window[:, 50:]) ** 2).mean()
+        loss.backward()
+        return {name: p.grad for name, p in parameters}
+
+    eager = grads(model, model.named_parameters())
+    traced = grads(compiled, compiled._orig_mod.named_parameters())
+    assert all(g is not None for g in traced.values()), [n for n, g in traced.items() if g is None]
+    for name, grad in eager.items():
+        assert torch.allclose(traced[name], grad, rtol=1e-5, atol=1e-7), name

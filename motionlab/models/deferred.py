@@ -63,6 +63,7 @@ class DeferredWeight:
     backward, as :mod:`motionlab.models.gru_step` does.
     """
 
+    @torch.compiler.disable  # see gru_step.tf_gru_step
     def __init__(self, weight: torch.Tensor) -> None:
         device = weight.device.type
         self.dtype = (

@@ -94,6 +94,10 @@ class _TFGRUStep(Function):
         return d_projected.T, d_state.T, None, None, None, None
 
 
+# torch.compile must not trace into the step: the weights' gradients are gathered by side
+# effects (DeferredWeight.record) that a traced graph would drop, silently leaving the state
+# kernels without gradients. Compiled models run the step eagerly and everything else compiled.
+@torch.compiler.disable
 def tf_gru_step(
     projected: torch.Tensor, state: torch.Tensor, gate: DeferredWeight, candidate: DeferredWeight
 ) -> torch.Tensor:
