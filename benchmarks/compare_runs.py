@@ -67,7 +67,10 @@ def main() -> None:
         for m in ms:
             x, y = row_a[str(m)], row_b[str(m)]
             largest = max(largest, abs(y - x))
-            cells += [f"{x:{number}}", f"{y:{number}}", f"{y - x:+{number}}"]
+            difference = f"{y - x:+{number}}"
+            if float(difference) == 0:  # no "-0.000"
+                difference = difference.replace("-", "+")
+            cells += [f"{x:{number}}", f"{y:{number}}", difference]
         print(f"| {action} | " + " | ".join(cells) + " |")
     print()
     print(f"largest |B - A|: {largest:{number}}")
