@@ -15,8 +15,9 @@ state it returns is the (B, H) view of a contiguous (H, B) tensor, so the next s
 transpose is free.
 
 Precision: the state and all elementwise work stay in the state's dtype (fp32 under
-bf16 autocast too); only the two state products run in the weights' compute dtype. No
-operation here is on autocast's lists, so autocast needs no special handling.
+bf16 autocast too); only the two state products run in the weights' compute dtype. Their
+operands are cast to it explicitly and the elementwise operations are on none of
+autocast's lists, so autocast changes nothing here.
 """
 
 from __future__ import annotations
