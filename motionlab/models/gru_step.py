@@ -73,7 +73,9 @@ class _TFGRUStep(Function):
         h = state.shape[0]
         d_new = d_new.T
         reset, update = gates.chunk(2)
-        # d_projected = [d_gates; d_cand], written in place
+        # d_projected = [d_gates; d_cand], written in place. Its slices are also recorded
+        # for the weight gradients; that is safe because every step's `projected` feeds
+        # this step only, so autograd never accumulates another gradient into it in place.
         d_projected = state.new_empty(3 * h, state.shape[1])
         d_gates, d_cand = d_projected.split([2 * h, h])
         d_reset, d_update = d_gates.chunk(2)
