@@ -225,6 +225,8 @@ def main() -> None:
         compiled = torch.compile(copy.deepcopy(eager), mode=args.compile_mode)
         difference = gradient_difference(eager, compiled, window)
         print(f"torch.compile: gradients differ from eager by {difference:.1e} (relative)")
+        if difference > 1e-4:
+            raise SystemExit("torch.compile changes the gradients: not timing a wrong model")
         label = f"motionlab + torch.compile({args.compile_mode or 'default'}), fp32"
         variants.append((label, compiled, None))
     steps = [make_step(model.to(device), window, autocast) for _, model, autocast in variants]

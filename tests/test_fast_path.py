@@ -84,13 +84,14 @@ def test_fp32_training_step_matches_the_plain_loop_at_full_size() -> None:
     assert plain.abs().max() > 0
 
 
-def test_inference_computes_what_training_computes() -> None:
+def test_inference_computes_what_the_plain_port_computes() -> None:
+    """Without autograd the step takes its own path (no Function, no bookkeeping)."""
     torch.manual_seed(0)
     model = Seq2SeqGRU(12, 32, num_layers=2).double()
     observed = torch.randn(3, 50, 12, dtype=torch.float64)
     with torch.no_grad():
-        inferred = model(observed, 7)
-    assert torch.allclose(inferred, model(observed, 7).detach(), rtol=1e-12)
+        inferred, plain = model(observed, 7), naive_forward(model, observed, 7)
+    assert torch.allclose(inferred, plain, rtol=1e-12)
 
 
 def test_torch_compile_keeps_every_gradient() -> None:

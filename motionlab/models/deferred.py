@@ -4,7 +4,8 @@ its gradient accumulated over time in one product.
 Two things make a batch-16 recurrent step slow on a CPU, and both are about the 8 MB
 weight rather than the 16 rows multiplying it:
 
-* ``x @ W.T`` (16 x K times K x N) makes the GEMM repack the whole weight at every call.
+* ``x @ W.T`` (16 x K times K x N) is slow at 16 rows (the GEMM prepares the whole
+  weight at every call; packing it once recovered most of the loss).
   ``W @ x.T`` (N x K times K x 16) streams the weight once as the left operand and is
   about 1.8x faster (fp32, 59 steps of a 2048 x 1024 and a 1024 x 1024 weight on the
   project's CPU: 63 -> 33 ms; bf16 26 -> 17 ms). The cell therefore works on

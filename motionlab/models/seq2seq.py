@@ -36,9 +36,9 @@ class TFGRUCell(nn.Module):
 
     The TF kernels are stored split into their input and state rows, so the input part of
     many steps can be computed in one matrix product (see :meth:`project_inputs`). The
-    state parts are stored transposed, (out, in) as in ``nn.Linear``: the layout in which
-    both the forward product and its backward run at full speed without a per-step copy
-    (:func:`motionlab.models.deferred.operand_layouts`).
+    state parts are stored transposed, (out, in) as in ``nn.Linear``, so that the step's
+    forward products are ``W @ x`` with the weight as it is stored
+    (:mod:`motionlab.models.deferred` says why).
     """
 
     def __init__(self, input_size: int, hidden_size: int, init: Init = "tensorflow") -> None:
