@@ -274,7 +274,7 @@ def main() -> None:
         step_only = time_step(lambda: model(one, 1), device, args.warmup, args.repeats)
         encode = time_step(
             lambda: model.encoder.run(
-                one[:, :-1], model.initial_states(1, one), model.encoder.products()
+                one[:, :-1], model.initial_states(1, one), model.encoder.products(SOURCE - 1)
             ),
             device,
             args.warmup,

@@ -11,11 +11,12 @@ weight rather than the 16 rows multiplying it:
   project's CPU: 63 -> 33 ms; bf16 26 -> 17 ms). The cell therefore works on
   feature-major (features x batch) tensors, see :mod:`motionlab.models.gru_step`.
   The backward's ``W.T @ g`` wants ``W.T`` contiguous: one transposed copy per sequence,
-  made at the first backward (~4 ms for both weights), where ``g @ W`` would cost more.
+  made at the first backward, where ``g @ W`` would cost more.
 * Autograd gives a weight used at T steps T separate outer-product gradients, each the
-  size of the weight, summed one by one: memory traffic, not arithmetic. Here each
-  step's backward records its (output gradient, input) pair and, once every step is
-  done, the gradient is one (N x T*B) (T*B x K) product. Same sum, other order.
+  size of the weight, summed one by one: memory traffic, not arithmetic. Here each use
+  writes its input, and its backward its output gradient, into slot t of a
+  (features, T, batch) buffer; once every use's backward is done, the gradient is one
+  (N x T*B) (T*B x K) product of two views of those buffers. Same sum, other order.
 """
 
 from __future__ import annotations
@@ -23,78 +24,121 @@ from __future__ import annotations
 import torch
 from torch.autograd import Function
 
+from motionlab.models import native
 
-class _Pairs:
-    """(output gradient, input) of every use of one weight in one forward pass, each
-    feature-major: (N, B) and (K, B)."""
 
-    def __init__(self) -> None:
-        self.grads: list[torch.Tensor] = []
-        self.inputs: list[torch.Tensor] = []
+class _Record:
+    """Every use's input (K, B) and output gradient (N, B) of one weight, feature-major,
+    in the precision its products run in: slot t of ``inputs`` (K, T, B) and ``grads``
+    (N, T, B). Slots are allocated at the first use, for the number of uses the caller
+    announced, and grow if it was too few."""
+
+    def __init__(self, out_features: int, in_features: int, uses: int, dtype: torch.dtype):
+        self.shape = out_features, in_features
+        self.capacity, self.dtype = max(uses, 1), dtype
+        self.inputs: torch.Tensor | None = None
+        self.grads: torch.Tensor | None = None
+        self.used = 0
+        self.written: set[int] = set()
+
+    def input_slot(self, like: torch.Tensor) -> tuple[int, torch.Tensor]:
+        """A fresh use: its index and the (K, B) slot its input goes into."""
+        batch = like.shape[-1]
+        if self.inputs is None:
+            self.inputs = like.new_empty(self.shape[1], self.capacity, batch, dtype=self.dtype)
+            self.grads = like.new_empty(self.shape[0], self.capacity, batch, dtype=self.dtype)
+        elif self.used == self.capacity:
+            self.capacity *= 2
+            self.inputs = _grown(self.inputs, self.capacity)
+            self.grads = _grown(self.grads, self.capacity)
+        index, self.used = self.used, self.used + 1
+        return index, self.inputs[:, index]
+
+    def grad_slot(self, index: int) -> torch.Tensor:
+        """The (N, B) slot use ``index``'s output gradient goes into."""
+        assert self.grads is not None
+        self.written.add(index)
+        return self.grads[:, index]
+
+    def weight_grad(self) -> torch.Tensor | None:
+        if not self.written:
+            return None
+        assert self.inputs is not None and self.grads is not None
+        for index in set(range(self.used)) - self.written:  # a use outside the loss's graph
+            self.grads[:, index].zero_()
+        n = self.used
+        grads = self.grads[:, :n].reshape(self.shape[0], -1)
+        inputs = self.inputs[:, :n].reshape(self.shape[1], -1)
+        return grads @ inputs.T
+
+
+def _grown(buffer: torch.Tensor, capacity: int) -> torch.Tensor:
+    grown = buffer.new_empty(buffer.shape[0], capacity, buffer.shape[2])
+    grown[:, : buffer.shape[1]] = buffer
+    return grown
 
 
 class _CollectWeightGrad(Function):
     """An alias of the weight whose backward runs after all its uses' backwards."""
 
     @staticmethod
-    def forward(ctx, weight: torch.Tensor, pairs: _Pairs) -> torch.Tensor:  # type: ignore[override]
-        ctx.pairs = pairs
+    def forward(ctx, weight: torch.Tensor, record: _Record) -> torch.Tensor:  # type: ignore[override]
+        ctx.record = record
         ctx.set_materialize_grads(False)
         return weight.view_as(weight)
 
     @staticmethod
     def backward(ctx, _unused: torch.Tensor | None):  # type: ignore[override]
-        pairs: _Pairs = ctx.pairs
-        if not pairs.inputs:
-            return None, None
-        # recorded in the precision the steps' products ran in (bf16 under autocast);
-        # autograd casts the result to the weight's dtype
-        grad = torch.cat(pairs.grads, dim=1) @ torch.cat(pairs.inputs, dim=1).T
-        pairs.grads.clear()
-        pairs.inputs.clear()
-        return grad, None
+        # in the precision the steps' products ran in (bf16 under autocast); autograd
+        # casts the result to the weight's dtype
+        return ctx.record.weight_grad(), None
 
 
 class DeferredWeight:
-    """One (out, in) weight over the steps of one sequence, cast once to the precision the
-    products run in (autocast's, if on).
+    """One (out, in) weight over the ``uses`` steps of one sequence, cast once to the
+    precision the products run in (autocast's, if on).
 
     Pass :attr:`handle` to every autograd Function that uses the weight (it orders the
-    final gradient product after their backwards) and call :meth:`record` in their
-    backward, as :mod:`motionlab.models.gru_step` does.
+    final gradient product after their backwards); each use takes an
+    :meth:`input_slot` in its forward and writes its output gradient into its
+    :meth:`grad_slot` in its backward, as :mod:`motionlab.models.gru_step` does.
     """
 
     @torch.compiler.disable  # see gru_step.tf_gru_step
-    def __init__(self, weight: torch.Tensor) -> None:
+    def __init__(self, weight: torch.Tensor, uses: int = 1) -> None:
         device = weight.device.type
         self.dtype = (
             torch.get_autocast_dtype(device) if torch.is_autocast_enabled(device) else weight.dtype
         )
+        self._source = weight.detach()
         with torch.no_grad():
-            self._weight = weight.to(self.dtype)
+            self.weight = weight.to(self.dtype)
         self._transposed: torch.Tensor | None = None
         self.requires_grad = torch.is_grad_enabled() and weight.requires_grad
-        self._pairs = _Pairs()
+        self._record = _Record(*weight.shape, uses, self.dtype)
         self.handle = weight
         if self.requires_grad:
-            self.handle = _CollectWeightGrad.apply(weight, self._pairs)
+            self.handle = _CollectWeightGrad.apply(weight, self._record)
 
-    def cast(self, x: torch.Tensor) -> torch.Tensor:
-        """``x`` in the products' precision (itself when that is its own)."""
-        return x.to(self.dtype)
+    def input_slot(self, like: torch.Tensor) -> tuple[int, torch.Tensor]:
+        """Index and (in, B) slot, in the products' precision, for one use's input; ``like``
+        is any (.., B) tensor on the right device."""
+        if not self.requires_grad:
+            return -1, like.new_empty(self.weight.shape[1], like.shape[-1], dtype=self.dtype)
+        return self._record.input_slot(like)
 
-    def times(self, x: torch.Tensor) -> torch.Tensor:
-        """``W @ x`` for feature-major (in, B) ``x`` already :meth:`cast`."""
-        return self._weight @ x
+    def grad_slot(self, index: int, like: torch.Tensor) -> torch.Tensor:
+        """(out, B) slot, in the products' precision, for use ``index``'s output gradient."""
+        if index < 0:
+            return like.new_empty(self.weight.shape[0], like.shape[-1], dtype=self.dtype)
+        return self._record.grad_slot(index)
 
-    def transposed_times(self, grad: torch.Tensor) -> torch.Tensor:
-        """``W.T @ grad`` for feature-major (out, B) ``grad`` already :meth:`cast`: a step's
-        input gradient."""
+    def transposed(self) -> torch.Tensor:
+        """``W.T`` contiguous, in the products' precision, for the steps' input gradients."""
         if self._transposed is None:
-            self._transposed = self._weight.T.contiguous()
-        return self._transposed @ grad
-
-    def record(self, grad: torch.Tensor, x: torch.Tensor) -> None:
-        """Keep one step's (output gradient, input), both :meth:`cast`, for the gradient."""
-        self._pairs.grads.append(grad)
-        self._pairs.inputs.append(x)
+            ops = native.ops()
+            if ops is not None and native.supports(self._source, self.dtype):
+                self._transposed = ops.transposed_copy(self._source, self.dtype)
+            else:
+                self._transposed = self.weight.T.contiguous()
+        return self._transposed

@@ -79,10 +79,15 @@ class TFGRUCell(nn.Module):
             raise ConfigError(f"model.init must be 'tensorflow' or 'pytorch', got {init!r}")
 
     def project_inputs(self, inputs: torch.Tensor) -> torch.Tensor:
-        """(..., in) -> (..., 3H): the input part of every gate, biases included."""
-        return torch.addmm(
-            self.bias, inputs.reshape(-1, self.input_size), self.input_kernel
-        ).reshape(*inputs.shape[:-1], 3 * self.hidden_size)
+        """(B, in) -> (3H, B), or (B, T, in) -> (3H, T, B): the input part of every gate,
+        biases included, in one product for all steps, laid out as the step reads it
+        (feature-major; each step's (3H, B) slice has contiguous rows)."""
+        batch_first = inputs.movedim(0, -1)  # (in, B) or (T, in, B)
+        if inputs.dim() == 3:
+            batch_first = batch_first.transpose(0, 1)  # (in, T, B)
+        columns = batch_first.reshape(self.input_size, -1)
+        projected = torch.addmm(self.bias[:, None], self.input_kernel.T, columns)
+        return projected.view(3 * self.hidden_size, *inputs.shape[1:-1], inputs.shape[0])
 
     def step(
         self,
@@ -91,11 +96,11 @@ class TFGRUCell(nn.Module):
         products: CellProducts | None = None,
     ) -> torch.Tensor:
         """One step from pre-projected inputs (B, 3H) and the state (B, H)."""
-        products = products or CellProducts(self)
+        products = products or CellProducts(self, uses=1)
         return tf_gru_step(projected, state, products.gates, products.candidate)
 
     def forward(self, inputs: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
-        return self.step(self.project_inputs(inputs), state)
+        return self.step(self.project_inputs(inputs).T, state)
 
 
 def _upgrade_state_kernels(state_dict: dict, prefix: str, *_args) -> None:
@@ -109,11 +114,12 @@ def _upgrade_state_kernels(state_dict: dict, prefix: str, *_args) -> None:
 
 
 class CellProducts:
-    """The two state products of a cell over one sequence (weight gradients deferred)."""
+    """The two state products of a cell over the ``uses`` steps of one sequence (weight
+    gradients deferred)."""
 
-    def __init__(self, cell: TFGRUCell) -> None:
-        self.gates = DeferredWeight(cell.gate_state_weight)
-        self.candidate = DeferredWeight(cell.candidate_state_weight)
+    def __init__(self, cell: TFGRUCell, uses: int) -> None:
+        self.gates = DeferredWeight(cell.gate_state_weight, uses)
+        self.candidate = DeferredWeight(cell.candidate_state_weight, uses)
 
 
 class StackedGRU(nn.Module):
@@ -126,21 +132,22 @@ class StackedGRU(nn.Module):
             for i in range(num_layers)
         )
 
-    def products(self) -> list[CellProducts]:
-        """Per-sequence state products; share them between all steps of a forward pass."""
-        return [CellProducts(cell) for cell in self.cells]
+    def products(self, steps: int) -> list[CellProducts]:
+        """State products for ``steps`` steps of one sequence; share them between all steps
+        of a forward pass (more steps than announced still work, at the cost of a copy)."""
+        return [CellProducts(cell, steps) for cell in self.cells]
 
     def run(
         self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
     ) -> list[torch.Tensor]:
         """Consume a (B, T, in) sequence; the first layer's inputs projected in one product."""
-        # time-major, so each step's slice is contiguous; in the state's precision even
-        # under autocast (a small product; a bf16 result would only be cast back per step)
+        # in the state's precision even under autocast (a small product; a bf16 result
+        # would only be cast back per step)
         with torch.autocast(inputs.device.type, enabled=False):
-            all_projected = self.cells[0].project_inputs(inputs.transpose(0, 1).to(states[0]))
-        # unbind: indexing projected[t] would cost a full-size zero-filled gradient per step
-        for projected in all_projected.unbind(0):
-            states = self._step_projected(projected, states, products)
+            all_projected = self.cells[0].project_inputs(inputs.to(states[0]))
+        # unbind: indexing projected[:, t] would cost a full-size zero-filled gradient per step
+        for projected in all_projected.unbind(1):
+            states = self._step_projected(projected.T, states, products)
         return states
 
     def _step_projected(
@@ -148,14 +155,15 @@ class StackedGRU(nn.Module):
     ) -> list[torch.Tensor]:
         new = [self.cells[0].step(projected, states[0], products[0])]
         for cell, state, product in zip(self.cells[1:], states[1:], products[1:], strict=True):
-            new.append(cell.step(cell.project_inputs(new[-1]), state, product))
+            new.append(cell.step(cell.project_inputs(new[-1]).T, state, product))
         return new
 
     def forward(
         self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
     ) -> list[torch.Tensor]:
         """One step for (B, in) inputs."""
-        return self._step_projected(self.cells[0].project_inputs(inputs), states, products)
+        projected = self.cells[0].project_inputs(inputs).T
+        return self._step_projected(projected, states, products)
 
 
 class Seq2SeqGRU(nn.Module):
@@ -210,8 +218,14 @@ class Seq2SeqGRU(nn.Module):
         after the first reads the ground-truth previous frame; otherwise it reads its own
         previous prediction, without detaching it.
         """
-        decoder_products = self.decoder.products()
-        encoder_products = decoder_products if self.tied else self.encoder.products()
+        encoder_steps = observed.shape[1] - 1
+        if self.tied:
+            decoder_products = encoder_products = self.decoder.products(
+                encoder_steps + future_frames
+            )
+        else:
+            encoder_products = self.encoder.products(encoder_steps)
+            decoder_products = self.decoder.products(future_frames)
         states = self.encoder.run(
             observed[:, :-1], self.initial_states(len(observed), observed), encoder_products
         )

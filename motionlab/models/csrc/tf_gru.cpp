@@ -1,0 +1,391 @@
+// The TensorFlow-formulation GRU step, forward and backward, on feature-major
+// (features x batch) tensors: the two matrix products through ATen, everything between
+// them in one fused pass per product, split over the CPU's threads.
+//
+// motionlab/models/native.py builds this file and says why it exists; the Python
+// reference it agrees with (to float rounding: sigmoid and tanh are evaluated here by
+// their own polynomials) is motionlab/models/gru_step.py, checked by tests/test_native.py.
+#include <ATen/ATen.h>
+#include <ATen/Parallel.h>
+#include <torch/library.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <tuple>
+#include <type_traits>
+
+namespace {
+
+using at::Tensor;
+
+// --- elementwise building blocks, written so that the compiler vectorises them ----------
+
+// Several instruction-set versions of each fused pass, chosen when the library loads:
+// the build stays portable however the machine that compiled it differs from the one
+// running it.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define MOTIONLAB_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define MOTIONLAB_CLONES
+#endif
+// The batch loops' pointers never alias (each pass writes tensors it does not read):
+// vectorise them without runtime overlap checks (needs -fopenmp-simd, as native.py builds).
+#define MOTIONLAB_SIMD _Pragma("omp simd")
+
+// Plain branch-free arithmetic (selects, no calls) so that each loop over the batch
+// below becomes vector instructions.
+inline float clamp(float x, float lo, float hi) {
+  x = x < lo ? lo : x;
+  return x > hi ? hi : x;
+}
+
+inline float exp_approx(float x) {
+  // exp(x) = 2^n exp(r), |r| <= ln2 / 2, with the Cephes expf polynomial (about 1 ulp)
+  x = clamp(x, -87.0f, 88.0f);
+  const float shifter = 12582912.0f;  // 1.5 * 2^23: adding it rounds to an integer
+  const float n = (x * 1.44269504088896341f + shifter) - shifter;
+  const float r = (x - n * 0.693359375f) + n * 2.12194440e-4f;
+  float p = 1.9875691500e-4f;
+  p = p * r + 1.3981999507e-3f;
+  p = p * r + 8.3334519073e-3f;
+  p = p * r + 4.1665795894e-2f;
+  p = p * r + 1.6666665459e-1f;
+  p = p * r + 5.0000001201e-1f;
+  const float e = p * r * r + r + 1.0f;
+  const int32_t bits = (static_cast<int32_t>(n) + 127) << 23;
+  return e * std::bit_cast<float>(bits);
+}
+
+inline float sigmoid_approx(float x) { return 1.0f / (1.0f + exp_approx(-x)); }
+
+inline float tanh_approx(float x) {
+  // Cephes tanhf: an odd polynomial near 0 (where 1 - 2/(e^2x + 1) would cancel), else exp
+  const float a = clamp(x < 0.0f ? -x : x, 0.0f, 20.0f);
+  const float z = x * x;
+  float p = -5.70498872745e-3f;
+  p = p * z + 2.06390887954e-2f;
+  p = p * z - 5.37397155531e-2f;
+  p = p * z + 1.33314422036e-1f;
+  p = p * z - 3.33332819422e-1f;
+  const float small = p * z * x + x;
+  const float large = 1.0f - 2.0f / (exp_approx(2.0f * a) + 1.0f);
+  return a < 0.625f ? small : (x < 0.0f ? -large : large);
+}
+
+// Storage types: float, or bfloat16 as its bits (round to nearest even, as ATen casts).
+inline float load(float v) { return v; }
+inline float load(uint16_t v) { return std::bit_cast<float>(static_cast<uint32_t>(v) << 16); }
+inline void store(float& out, float v) { out = v; }
+inline void store(uint16_t& out, float v) {
+  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  const uint32_t rounded = (bits + 0x7FFFu + ((bits >> 16) & 1u)) >> 16;
+  const uint32_t nan = 0u - static_cast<uint32_t>((bits & 0x7FFFFFFFu) > 0x7F800000u);
+  out = static_cast<uint16_t>((rounded & ~nan) | (0x7FC0u & nan));
+}
+
+// A (rows, batch) matrix whose rows are contiguous, `stride` elements apart.
+template <typename T>
+struct Rows {
+  T* data;
+  int64_t stride;
+  T* operator[](int64_t i) const { return data + i * stride; }
+};
+
+bool has_unit_stride_rows(const Tensor& t) {
+  return t.dim() == 2 && (t.stride(1) == 1 || t.size(1) == 1);
+}
+
+template <typename T>
+Rows<T> rows_of(const Tensor& t) {
+  TORCH_CHECK(has_unit_stride_rows(t), "tf_gru: expected a 2-D tensor with contiguous rows");
+  return {reinterpret_cast<T*>(t.data_ptr()), t.stride(0)};
+}
+
+template <typename T>
+Rows<T> rows_of(const Tensor& t, int64_t first_row) {
+  Rows<T> r = rows_of<T>(t);
+  r.data += first_row * r.stride;
+  return r;
+}
+
+constexpr int64_t kGrainRows = 128;  // 2K elements: below that a thread costs more than it saves
+
+// --- the fused passes; c_t is the products' storage type (float or bf16 bits) ------------
+
+// [r; u] = sigmoid(product + p_g); reset_state_c = r * h (cast)
+template <typename c_t>
+MOTIONLAB_CLONES void gates_pass(int64_t begin, int64_t end, int64_t h, int64_t batch,
+                                 Rows<const c_t> product, Rows<const float> proj,
+                                 Rows<const float> state, Rows<float> gates,
+                                 Rows<c_t> reset_state_c) {
+  for (int64_t i = begin; i < end; ++i) {
+    const c_t* pr = product[i];
+    const c_t* pu = product[h + i];
+    const float* qr = proj[i];
+    const float* qu = proj[h + i];
+    const float* s = state[i];
+    float* r = gates[i];
+    float* u = gates[h + i];
+    c_t* rs = reset_state_c[i];
+    MOTIONLAB_SIMD
+    for (int64_t b = 0; b < batch; ++b) {
+      r[b] = sigmoid_approx(load(pr[b]) + qr[b]);
+      u[b] = sigmoid_approx(load(pu[b]) + qu[b]);
+      store(rs[b], r[b] * s[b]);
+    }
+  }
+}
+
+// c = tanh(product + p_c); h - c; h' = c + u * (h - c)
+template <typename c_t>
+MOTIONLAB_CLONES void candidate_pass(int64_t begin, int64_t end, int64_t batch,
+                                     Rows<const c_t> product, Rows<const float> proj,
+                                     Rows<const float> state, Rows<const float> update,
+                                     Rows<float> cand, Rows<float> state_minus_cand,
+                                     Rows<float> new_state) {
+  for (int64_t i = begin; i < end; ++i) {
+    const c_t* p = product[i];
+    const float* q = proj[i];
+    const float* s = state[i];
+    const float* u = update[i];
+    float* c = cand[i];
+    float* smc = state_minus_cand[i];
+    float* out = new_state[i];
+    MOTIONLAB_SIMD
+    for (int64_t b = 0; b < batch; ++b) {
+      c[b] = tanh_approx(load(p[b]) + q[b]);
+      smc[b] = s[b] - c[b];
+      out[b] = c[b] + u[b] * smc[b];
+    }
+  }
+}
+
+// From d h': d h (direct part), d p_c = tanh'(d h' (1 - u)), d p_u = sigmoid'(d h' (h - c))
+template <typename c_t>
+MOTIONLAB_CLONES void output_grad_pass(int64_t begin, int64_t end, int64_t h, int64_t batch,
+                                       Rows<const float> d_new, Rows<const float> gates,
+                                       Rows<const float> cand, Rows<const float> smc,
+                                       Rows<float> d_state, Rows<float> d_proj,
+                                       Rows<c_t> d_gates_c, Rows<c_t> d_cand_c) {
+  for (int64_t i = begin; i < end; ++i) {
+    const float* dn = d_new[i];
+    const float* u = gates[h + i];
+    const float* c = cand[i];
+    const float* m = smc[i];
+    float* ds = d_state[i];
+    float* du = d_proj[h + i];
+    float* dc = d_proj[2 * h + i];
+    c_t* du_c = d_gates_c[h + i];
+    c_t* dc_c = d_cand_c[i];
+    MOTIONLAB_SIMD
+    for (int64_t b = 0; b < batch; ++b) {
+      ds[b] = dn[b] * u[b];
+      dc[b] = (dn[b] - ds[b]) * (1.0f - c[b] * c[b]);
+      store(dc_c[b], dc[b]);
+      du[b] = (dn[b] * m[b]) * (1.0f - u[b]) * u[b];
+      store(du_c[b], du[b]);
+    }
+  }
+}
+
+// From d(r*h): d p_r = sigmoid'(d(r*h) h), and d h += d(r*h) r
+template <typename c_t>
+MOTIONLAB_CLONES void reset_grad_pass(int64_t begin, int64_t end, int64_t batch,
+                                      Rows<const c_t> d_reset_state, Rows<const float> state,
+                                      Rows<const float> reset, Rows<float> d_state,
+                                      Rows<float> d_reset, Rows<c_t> d_reset_c,
+                                      bool state_grad) {
+  for (int64_t i = begin; i < end; ++i) {
+    const c_t* g = d_reset_state[i];
+    const float* s = state[i];
+    const float* r = reset[i];
+    float* ds = d_state[i];
+    float* dr = d_reset[i];
+    c_t* dr_c = d_reset_c[i];
+    MOTIONLAB_SIMD
+    for (int64_t b = 0; b < batch; ++b) {
+      const float grad = load(g[b]);
+      dr[b] = (grad * s[b]) * (1.0f - r[b]) * r[b];
+      store(dr_c[b], dr[b]);
+      if (state_grad) ds[b] = ds[b] + grad * r[b];
+    }
+  }
+}
+
+template <typename c_t>
+MOTIONLAB_CLONES void accumulate_pass(int64_t begin, int64_t end, int64_t batch,
+                                      Rows<const c_t> product, Rows<float> d_state) {
+  for (int64_t i = begin; i < end; ++i) {
+    const c_t* p = product[i];
+    float* ds = d_state[i];
+    MOTIONLAB_SIMD
+    for (int64_t b = 0; b < batch; ++b) ds[b] = ds[b] + load(p[b]);
+  }
+}
+
+template <typename F>
+void over_rows(int64_t rows, const F& pass) {
+  at::parallel_for(0, rows, kGrainRows, pass);
+}
+
+// --- the ops ------------------------------------------------------------------------------
+
+template <typename c_t>
+std::tuple<Tensor, Tensor, Tensor, Tensor> forward_impl(const Tensor& projected,
+                                                        const Tensor& state_in,
+                                                        const Tensor& gate_weight,
+                                                        const Tensor& candidate_weight,
+                                                        Tensor& state_c, Tensor& reset_state_c) {
+  const Tensor state = state_in.contiguous();
+  const Tensor proj = has_unit_stride_rows(projected) ? projected : projected.contiguous();
+  const int64_t h = state.size(0), batch = state.size(1);
+  state_c.copy_(state);
+  const Tensor gate_product = at::mm(gate_weight, state_c);
+  Tensor gates = at::empty({2 * h, batch}, state.options());
+  over_rows(h, [&](int64_t begin, int64_t end) {
+    gates_pass<c_t>(begin, end, h, batch, rows_of<const c_t>(gate_product),
+                    rows_of<const float>(proj), rows_of<const float>(state),
+                    rows_of<float>(gates), rows_of<c_t>(reset_state_c));
+  });
+  const Tensor candidate_product = at::mm(candidate_weight, reset_state_c);
+  Tensor cand = at::empty_like(state), state_minus_cand = at::empty_like(state);
+  Tensor new_state = at::empty_like(state);
+  over_rows(h, [&](int64_t begin, int64_t end) {
+    candidate_pass<c_t>(begin, end, batch, rows_of<const c_t>(candidate_product),
+                        rows_of<const float>(proj, 2 * h), rows_of<const float>(state),
+                        rows_of<const float>(gates, h), rows_of<float>(cand),
+                        rows_of<float>(state_minus_cand), rows_of<float>(new_state));
+  });
+  return {new_state, gates, cand, state_minus_cand};
+}
+
+// h' = u*h + (1-u)*c, c = tanh(W_c (r*h) + p_c), [r; u] = sigmoid(W_g h + p_g).
+// Writes the two products' inputs, cast to the weights' dtype, into state_c and
+// reset_state_c (the caller keeps them for the weight gradients); returns the new
+// state and what the backward needs: gates, c, h - c.
+std::tuple<Tensor, Tensor, Tensor, Tensor> tf_gru_forward(
+    const Tensor& projected, const Tensor& state, const Tensor& gate_weight,
+    const Tensor& candidate_weight, Tensor state_c, Tensor reset_state_c) {
+  TORCH_CHECK(state.scalar_type() == at::kFloat && projected.scalar_type() == at::kFloat,
+              "tf_gru_forward: state and projected inputs must be float32");
+  if (gate_weight.scalar_type() == at::kBFloat16) {
+    return forward_impl<uint16_t>(projected, state, gate_weight, candidate_weight, state_c,
+                                  reset_state_c);
+  }
+  TORCH_CHECK(gate_weight.scalar_type() == at::kFloat,
+              "tf_gru_forward: weights must be float32 or bfloat16");
+  return forward_impl<float>(projected, state, gate_weight, candidate_weight, state_c,
+                             reset_state_c);
+}
+
+template <typename c_t>
+Tensor backward_impl(const Tensor& d_new_in, const Tensor& state, const Tensor& gates,
+                     const Tensor& cand, const Tensor& smc, const Tensor& gate_weight_t,
+                     const Tensor& candidate_weight_t, Tensor& d_projected, Tensor& d_gates_c,
+                     Tensor& d_cand_c, bool state_grad) {
+  const Tensor d_new = d_new_in.contiguous();
+  const int64_t h = state.size(0), batch = state.size(1);
+  Tensor d_state = at::empty_like(state);
+  over_rows(h, [&](int64_t begin, int64_t end) {
+    output_grad_pass<c_t>(begin, end, h, batch, rows_of<const float>(d_new),
+                          rows_of<const float>(gates), rows_of<const float>(cand),
+                          rows_of<const float>(smc), rows_of<float>(d_state),
+                          rows_of<float>(d_projected), rows_of<c_t>(d_gates_c),
+                          rows_of<c_t>(d_cand_c));
+  });
+  const Tensor d_reset_state = at::mm(candidate_weight_t, d_cand_c);
+  over_rows(h, [&](int64_t begin, int64_t end) {
+    reset_grad_pass<c_t>(begin, end, batch, rows_of<const c_t>(d_reset_state),
+                         rows_of<const float>(state), rows_of<const float>(gates),
+                         rows_of<float>(d_state), rows_of<float>(d_projected),
+                         rows_of<c_t>(d_gates_c), state_grad);
+  });
+  if (!state_grad) return Tensor();
+  if constexpr (std::is_same_v<c_t, float>) {
+    d_state.addmm_(gate_weight_t, d_gates_c);
+  } else {
+    const Tensor product = at::mm(gate_weight_t, d_gates_c);
+    over_rows(h, [&](int64_t begin, int64_t end) {
+      accumulate_pass<c_t>(begin, end, batch, rows_of<const c_t>(product),
+                           rows_of<float>(d_state));
+    });
+  }
+  return d_state;
+}
+
+// The chain rule of tf_gru_forward. Writes the gradient of `projected` into d_projected
+// (3H, B) and the products' output gradients, in the weights' dtype, into d_gates_c and
+// d_cand_c; returns the state's gradient (undefined unless state_grad).
+Tensor tf_gru_backward(const Tensor& d_new, const Tensor& state, const Tensor& gates,
+                       const Tensor& cand, const Tensor& state_minus_cand,
+                       const Tensor& gate_weight_t, const Tensor& candidate_weight_t,
+                       Tensor d_projected, Tensor d_gates_c, Tensor d_cand_c, bool state_grad) {
+  if (gate_weight_t.scalar_type() == at::kBFloat16) {
+    return backward_impl<uint16_t>(d_new, state, gates, cand, state_minus_cand, gate_weight_t,
+                                   candidate_weight_t, d_projected, d_gates_c, d_cand_c,
+                                   state_grad);
+  }
+  return backward_impl<float>(d_new, state, gates, cand, state_minus_cand, gate_weight_t,
+                              candidate_weight_t, d_projected, d_gates_c, d_cand_c, state_grad);
+}
+
+template <typename out_t>
+void transpose_rows(const float* src, out_t* dst, int64_t rows, int64_t cols, int64_t begin,
+                    int64_t end) {
+  constexpr int64_t tile = 32;  // a 32 x 32 fp32 tile is 4 KB: both sides stay in L1
+  for (int64_t i0 = begin; i0 < end; i0 += tile) {
+    const int64_t i1 = std::min(i0 + tile, end);
+    for (int64_t j0 = 0; j0 < cols; j0 += tile) {
+      const int64_t j1 = std::min(j0 + tile, cols);
+      for (int64_t j = j0; j < j1; ++j) {
+        for (int64_t i = i0; i < i1; ++i) store(dst[j * rows + i], src[i * cols + j]);
+      }
+    }
+  }
+}
+
+// (rows, cols) fp32 -> contiguous (cols, rows) in `dtype`, tiled: ATen's copy of a
+// transposed view streams one side with a large stride.
+Tensor transposed_copy(const Tensor& weight, at::ScalarType dtype) {
+  TORCH_CHECK(weight.dim() == 2 && weight.scalar_type() == at::kFloat,
+              "transposed_copy wants a 2-D float32 tensor");
+  const Tensor src = weight.contiguous();
+  const int64_t rows = src.size(0), cols = src.size(1);
+  Tensor out = at::empty({cols, rows}, src.options().dtype(dtype));
+  const float* in = src.const_data_ptr<float>();
+  auto run = [&](auto* dst) {
+    at::parallel_for(0, rows, 256, [&](int64_t begin, int64_t end) {
+      transpose_rows(in, dst, rows, cols, begin, end);
+    });
+  };
+  if (dtype == at::kFloat) {
+    run(out.mutable_data_ptr<float>());
+  } else {
+    TORCH_CHECK(dtype == at::kBFloat16, "transposed_copy casts to float32 or bfloat16");
+    run(reinterpret_cast<uint16_t*>(out.data_ptr()));
+  }
+  return out;
+}
+
+}  // namespace
+
+TORCH_LIBRARY(motionlab, m) {
+  m.def(
+      "tf_gru_forward(Tensor projected, Tensor state, Tensor gate_weight, "
+      "Tensor candidate_weight, Tensor(a!) state_c, Tensor(b!) reset_state_c) "
+      "-> (Tensor, Tensor, Tensor, Tensor)");
+  m.def(
+      "tf_gru_backward(Tensor d_new, Tensor state, Tensor gates, Tensor cand, "
+      "Tensor state_minus_cand, Tensor gate_weight_t, Tensor candidate_weight_t, "
+      "Tensor(a!) d_projected, Tensor(b!) d_gates_c, Tensor(c!) d_cand_c, bool state_grad) "
+      "-> Tensor");
+  m.def("transposed_copy(Tensor weight, ScalarType dtype) -> Tensor");
+}
+
+TORCH_LIBRARY_IMPL(motionlab, CPU, m) {
+  m.impl("tf_gru_forward", &tf_gru_forward);
+  m.impl("tf_gru_backward", &tf_gru_backward);
+  m.impl("transposed_copy", &transposed_copy);
+}

@@ -1,0 +1,64 @@
+"""The GRU step's C++ twin (``csrc/tf_gru.cpp``), built on first use.
+
+At batch 16 a GRU step's arithmetic, outside its two products, is a few microseconds per
+operation, and the Python around each operation costs as much again: on the project's
+2-core CPU the interpreter, not the matrix products, was most of the bf16 training
+step. The C++ file makes the same ATen calls as :mod:`motionlab.models.gru_step`'s
+Python reference, in the same order, so the numbers are the same
+(``tests/test_native.py``); it adds a tiled transposed copy of the weights, which ATen
+does at a fraction of the memory bandwidth.
+
+Built with PyTorch's own JIT extension builder (about 10 s, once: cached in
+``TORCH_EXTENSIONS_DIR``, by default ``~/.cache/torch_extensions``, and rebuilt when the
+source changes). Without a C++ compiler, or with ``MOTIONLAB_NATIVE=0``, the Python
+reference runs instead, with a warning saying why.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import warnings
+from pathlib import Path
+from typing import Any
+
+import torch
+
+SOURCE = Path(__file__).with_name("csrc") / "tf_gru.cpp"
+ENV = "MOTIONLAB_NATIVE"
+
+
+@functools.cache
+def ops() -> Any | None:
+    """``torch.ops.motionlab`` once built and loaded, else None (Python fallback)."""
+    if os.environ.get(ENV, "1").strip().lower() in ("0", "false", "no", "off"):
+        return None
+    try:
+        from torch.utils.cpp_extension import load
+
+        load(
+            name="motionlab_tf_gru",
+            sources=[str(SOURCE)],
+            extra_cflags=["-O3", "-fopenmp-simd"],
+            is_python_module=False,
+            verbose=False,
+        )
+    except Exception as error:  # no compiler, no ninja, a read-only cache...
+        warnings.warn(
+            f"motionlab: could not build the C++ GRU step {SOURCE} ({type(error).__name__}: "
+            f"{error}); training runs the slower Python step with the same numbers. "
+            f"Install a C++ compiler and ninja, or set {ENV}=0 to silence this.",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+        return None
+    return torch.ops.motionlab
+
+
+def supports(tensor: torch.Tensor, compute_dtype: torch.dtype) -> bool:
+    """Whether the C++ step takes this fp32 CPU state/weight with products in ``compute_dtype``."""
+    return (
+        tensor.device.type == "cpu"
+        and tensor.dtype == torch.float32
+        and compute_dtype in (torch.float32, torch.bfloat16)
+    )
