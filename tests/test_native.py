@@ -43,13 +43,13 @@ def test_forward_matches_the_python_step(ops, dtype, h, batch) -> None:
     inputs = _step_inputs(h, batch, dtype)
     fast = _forward(ops.tf_gru_forward, *inputs)
     reference = _forward(gru_step.forward, *inputs)
-    names = ["new state", "gates", "candidate", "state - candidate", "state_c", "reset_state_c"]
+    names = ["new state", "gates", "candidate", "state_c", "reset_state_c"]
     for name, a, b in zip(names, fast, reference, strict=True):
         assert a.dtype == b.dtype, name
         # bf16 slots: one rounding step of 2^-8 when the fp32 values straddle a boundary
         atol = 8e-3 if a.dtype == torch.bfloat16 else 2e-6
         torch.testing.assert_close(a.float(), b.float(), rtol=0, atol=atol, msg=name)
-    assert torch.equal(fast[4], reference[4])  # the state is cast, not computed
+    assert torch.equal(fast[3], reference[3])  # the state is cast, not computed
 
 
 def test_forward_reads_strided_projections(ops) -> None:
@@ -69,14 +69,14 @@ def test_forward_reads_strided_projections(ops) -> None:
 def test_backward_matches_the_python_step(ops, dtype, state_grad) -> None:
     h, batch = 96, 16
     projected, state, gw, cw = _step_inputs(h, batch, dtype, seed=1)
-    _, gates, cand, state_minus_cand, *_ = _forward(gru_step.forward, projected, state, gw, cw)
+    _, gates, cand, *_ = _forward(gru_step.forward, projected, state, gw, cw)
     d_new = torch.randn(h, batch, generator=torch.Generator().manual_seed(2))
 
     def run(implementation):
         d_projected = torch.full((3 * h, batch), float("nan"))
         slots = [torch.full((n, batch), float("nan"), dtype=dtype) for n in (2 * h, h)]
         d_state = implementation(
-            d_new, state, gates, cand, state_minus_cand, gw.T.contiguous(), cw.T.contiguous(),
+            d_new, state, gates, cand, gw.T.contiguous(), cw.T.contiguous(),
             d_projected, *slots, state_grad,
         )  # fmt: skip
         return d_state, d_projected, *slots
@@ -87,6 +87,60 @@ def test_backward_matches_the_python_step(ops, dtype, state_grad) -> None:
     else:
         assert fast[0] is None and reference[0] is None
     for a, b in zip(fast[1:], reference[1:], strict=True):
+        torch.testing.assert_close(a.float(), b.float(), rtol=1e-5, atol=1e-6)
+
+
+def _sequence_inputs(h: int, steps: int, batch: int, dtype: torch.dtype):
+    g = torch.Generator().manual_seed(3)
+    projected = torch.randn(3 * h, steps, batch, generator=g)
+    _, state, gw, cw = _step_inputs(h, batch, dtype, seed=4)
+    return projected, state, gw, cw
+
+
+def _run_sequence(implementation, projected, state, gw, cw):
+    h, steps, batch = state.shape[0], projected.shape[1], state.shape[1]
+    slots = [torch.full((h, steps, batch), float("nan"), dtype=gw.dtype) for _ in range(2)]
+    return [*implementation(projected, state, gw, cw, *slots), *slots]
+
+
+@pytest.mark.parametrize("dtype", [torch.float32, torch.bfloat16])
+def test_sequence_forward_matches_the_python_steps(ops, dtype) -> None:
+    inputs = _sequence_inputs(48, 9, 6, dtype)
+    fast = _run_sequence(ops.tf_gru_sequence_forward, *inputs)
+    reference = _run_sequence(gru_step.sequence_forward, *inputs)
+    # and the Python sequence is its steps, one after the other
+    state = inputs[1]
+    for t in range(9):
+        step = _forward(gru_step.forward, inputs[0][:, t], state, *inputs[2:])
+        state = step[0]
+        assert torch.equal(step[0], reference[0][:, t + 1])
+    atol = 8e-3 if dtype == torch.bfloat16 else 2e-6
+    for a, b in zip(fast, reference, strict=True):
+        torch.testing.assert_close(a.float(), b.float(), rtol=0, atol=atol)
+
+
+@pytest.mark.parametrize("dtype", [torch.float32, torch.bfloat16])
+@pytest.mark.parametrize("given", ["final", "outputs", "both"])
+def test_sequence_backward_matches_the_python_steps(ops, dtype, given) -> None:
+    h, steps, batch = 48, 9, 6
+    projected, state, gw, cw = _sequence_inputs(h, steps, batch, dtype)
+    states, gates, cand, *_ = _run_sequence(gru_step.sequence_forward, projected, state, gw, cw)
+    g = torch.Generator().manual_seed(5)
+    d_outputs = torch.randn(h, steps, batch, generator=g) if given != "final" else None
+    d_final = torch.randn(h, batch, generator=g) if given != "outputs" else None
+
+    def run(implementation):
+        d_projected = torch.full((3 * h, steps, batch), float("nan"))
+        slots = [torch.full((n, steps, batch), float("nan"), dtype=dtype) for n in (2 * h, h)]
+        d_state = implementation(
+            d_outputs, d_final, states, gates, cand, gw.T.contiguous(), cw.T.contiguous(),
+            d_projected, *slots, True,
+        )  # fmt: skip
+        return d_state, d_projected, *slots
+
+    fast, reference = run(ops.tf_gru_sequence_backward), run(gru_step.sequence_backward)
+    for a, b in zip(fast, reference, strict=True):
+        assert not b.isnan().any()
         torch.testing.assert_close(a.float(), b.float(), rtol=1e-5, atol=1e-6)
 
 
@@ -121,15 +175,15 @@ def _loss_and_grads(model: Seq2SeqGRU, window: torch.Tensor, autocast: bool = Fa
 
 
 @pytest.mark.parametrize("autocast", [False, True])
-@pytest.mark.parametrize("tied", [True, False])
-def test_training_step_matches_the_python_step(ops, monkeypatch, autocast, tied) -> None:
+@pytest.mark.parametrize(("tied", "layers"), [(True, 1), (False, 1), (True, 2)])
+def test_training_step_matches_the_python_step(ops, monkeypatch, autocast, tied, layers) -> None:
     torch.manual_seed(0)
-    model = Seq2SeqGRU(20, 128, tied=tied)
+    model = Seq2SeqGRU(20, 128, tied=tied, num_layers=layers)
     window = torch.randn(8, 60, 20)
     fast_loss, fast = _loss_and_grads(model, window, autocast)
     monkeypatch.setattr(native, "ops", lambda: None)
     python_loss, python = _loss_and_grads(model, window, autocast)
-    torch.testing.assert_close(fast_loss, python_loss, rtol=1e-5, atol=0)
+    torch.testing.assert_close(fast_loss, python_loss, rtol=1e-4 if autocast else 1e-6, atol=0)
     # bf16: a last-bit difference in fp32 rounds some casts the other way, so the two
     # paths differ by up to about half of what bf16 itself changes (~4e-3, see
     # test_fast_path); fp32 is the real equality check

@@ -41,24 +41,25 @@ class _Record:
         self.used = 0
         self.written: set[int] = set()
 
-    def input_slot(self, like: torch.Tensor) -> tuple[int, torch.Tensor]:
-        """A fresh use: its index and the (K, B) slot its input goes into."""
+    def input_slots(self, uses: int, like: torch.Tensor) -> tuple[int, torch.Tensor]:
+        """``uses`` fresh uses: the first one's index and their (K, uses, B) slots."""
         batch = like.shape[-1]
         if self.inputs is None:
+            self.capacity = max(self.capacity, uses)
             self.inputs = like.new_empty(self.shape[1], self.capacity, batch, dtype=self.dtype)
             self.grads = like.new_empty(self.shape[0], self.capacity, batch, dtype=self.dtype)
-        elif self.used == self.capacity:
-            self.capacity *= 2
+        elif self.used + uses > self.capacity:
+            self.capacity = max(2 * self.capacity, self.used + uses)
             self.inputs = _grown(self.inputs, self.capacity)
             self.grads = _grown(self.grads, self.capacity)
-        index, self.used = self.used, self.used + 1
-        return index, self.inputs[:, index]
+        first, self.used = self.used, self.used + uses
+        return first, self.inputs[:, first : self.used]
 
-    def grad_slot(self, index: int) -> torch.Tensor:
-        """The (N, B) slot use ``index``'s output gradient goes into."""
+    def grad_slots(self, first: int, uses: int) -> torch.Tensor:
+        """The (N, uses, B) slots the output gradients of uses ``first``.. go into."""
         assert self.grads is not None
-        self.written.add(index)
-        return self.grads[:, index]
+        self.written.update(range(first, first + uses))
+        return self.grads[:, first : first + uses]
 
     def weight_grad(self) -> torch.Tensor | None:
         if not self.written:
@@ -100,8 +101,8 @@ class DeferredWeight:
 
     Pass :attr:`handle` to every autograd Function that uses the weight (it orders the
     final gradient product after their backwards); each use takes an
-    :meth:`input_slot` in its forward and writes its output gradient into its
-    :meth:`grad_slot` in its backward, as :mod:`motionlab.models.gru_step` does.
+    :meth:`input_slots` in its forward and writes its output gradients into its
+    :meth:`grad_slots` in its backward, as :mod:`motionlab.models.gru_step` does.
     """
 
     @torch.compiler.disable  # see gru_step.tf_gru_step
@@ -120,18 +121,22 @@ class DeferredWeight:
         if self.requires_grad:
             self.handle = _CollectWeightGrad.apply(weight, self._record)
 
-    def input_slot(self, like: torch.Tensor) -> tuple[int, torch.Tensor]:
-        """Index and (in, B) slot, in the products' precision, for one use's input; ``like``
-        is any (.., B) tensor on the right device."""
+    def input_slots(self, uses: int, like: torch.Tensor) -> tuple[int, torch.Tensor]:
+        """The first index and the (in, uses, B) slots, in the products' precision, for
+        the inputs of ``uses`` consecutive uses; ``like`` is any (.., B) tensor on the
+        right device."""
         if not self.requires_grad:
-            return -1, like.new_empty(self.weight.shape[1], like.shape[-1], dtype=self.dtype)
-        return self._record.input_slot(like)
+            shape = (self.weight.shape[1], uses, like.shape[-1])
+            return -1, like.new_empty(shape, dtype=self.dtype)
+        return self._record.input_slots(uses, like)
 
-    def grad_slot(self, index: int, like: torch.Tensor) -> torch.Tensor:
-        """(out, B) slot, in the products' precision, for use ``index``'s output gradient."""
-        if index < 0:
-            return like.new_empty(self.weight.shape[0], like.shape[-1], dtype=self.dtype)
-        return self._record.grad_slot(index)
+    def grad_slots(self, first: int, uses: int, like: torch.Tensor) -> torch.Tensor:
+        """(out, uses, B) slots, in the products' precision, for the output gradients of
+        the uses from ``first`` on."""
+        if first < 0:
+            shape = (self.weight.shape[0], uses, like.shape[-1])
+            return like.new_empty(shape, dtype=self.dtype)
+        return self._record.grad_slots(first, uses)
 
     def transposed(self) -> torch.Tensor:
         """``W.T`` contiguous, in the products' precision, for the steps' input gradients."""

@@ -22,7 +22,7 @@ from torch import nn
 
 from motionlab.errors import ConfigError
 from motionlab.models.deferred import DeferredWeight
-from motionlab.models.gru_step import tf_gru_step
+from motionlab.models.gru_step import tf_gru_sequence, tf_gru_step
 
 Init = Literal["tensorflow", "pytorch"]
 Decoding = Literal["sampling", "supervised"]
@@ -79,15 +79,11 @@ class TFGRUCell(nn.Module):
             raise ConfigError(f"model.init must be 'tensorflow' or 'pytorch', got {init!r}")
 
     def project_inputs(self, inputs: torch.Tensor) -> torch.Tensor:
-        """(B, in) -> (3H, B), or (B, T, in) -> (3H, T, B): the input part of every gate,
-        biases included, in one product for all steps, laid out as the step reads it
-        (feature-major; each step's (3H, B) slice has contiguous rows)."""
-        batch_first = inputs.movedim(0, -1)  # (in, B) or (T, in, B)
-        if inputs.dim() == 3:
-            batch_first = batch_first.transpose(0, 1)  # (in, T, B)
-        columns = batch_first.reshape(self.input_size, -1)
+        """Feature-major (in, B) -> (3H, B), or (in, T, B) -> (3H, T, B): the input part
+        of every gate, biases included, for all steps in one product."""
+        columns = inputs.reshape(self.input_size, -1)
         projected = torch.addmm(self.bias[:, None], self.input_kernel.T, columns)
-        return projected.view(3 * self.hidden_size, *inputs.shape[1:-1], inputs.shape[0])
+        return projected.view(3 * self.hidden_size, *inputs.shape[1:])
 
     def step(
         self,
@@ -95,12 +91,13 @@ class TFGRUCell(nn.Module):
         state: torch.Tensor,
         products: CellProducts | None = None,
     ) -> torch.Tensor:
-        """One step from pre-projected inputs (B, 3H) and the state (B, H)."""
+        """One step from pre-projected inputs (3H, B) and the state (B, H)."""
         products = products or CellProducts(self, uses=1)
         return tf_gru_step(projected, state, products.gates, products.candidate)
 
     def forward(self, inputs: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
-        return self.step(self.project_inputs(inputs).T, state)
+        """(B, in) inputs and (B, H) state -> the next state (B, H)."""
+        return self.step(self.project_inputs(inputs.T), state)
 
 
 def _upgrade_state_kernels(state_dict: dict, prefix: str, *_args) -> None:
@@ -140,30 +137,31 @@ class StackedGRU(nn.Module):
     def run(
         self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
     ) -> list[torch.Tensor]:
-        """Consume a (B, T, in) sequence; the first layer's inputs projected in one product."""
-        # in the state's precision even under autocast (a small product; a bf16 result
-        # would only be cast back per step)
-        with torch.autocast(inputs.device.type, enabled=False):
-            all_projected = self.cells[0].project_inputs(inputs.to(states[0]))
-        # unbind: indexing projected[:, t] would cost a full-size zero-filled gradient per step
-        for projected in all_projected.unbind(1):
-            states = self._step_projected(projected.T, states, products)
-        return states
-
-    def _step_projected(
-        self, projected: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
-    ) -> list[torch.Tensor]:
-        new = [self.cells[0].step(projected, states[0], products[0])]
-        for cell, state, product in zip(self.cells[1:], states[1:], products[1:], strict=True):
-            new.append(cell.step(cell.project_inputs(new[-1]).T, state, product))
-        return new
+        """Consume a (B, T, in) sequence, one layer at a time: each layer's inputs are
+        projected in one product and its steps run as one node
+        (:func:`~motionlab.models.gru_step.tf_gru_sequence`)."""
+        layer_inputs = inputs.permute(2, 1, 0)  # feature-major (in, T, B)
+        finals = []
+        for cell, state, product in zip(self.cells, states, products, strict=True):
+            # in the state's precision even under autocast (a small product; a bf16
+            # result would only be cast back)
+            with torch.autocast(inputs.device.type, enabled=False):
+                projected = cell.project_inputs(layer_inputs.to(state))
+            layer_inputs, final = tf_gru_sequence(
+                projected, state, product.gates, product.candidate
+            )
+            finals.append(final)
+        return finals
 
     def forward(
         self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
     ) -> list[torch.Tensor]:
         """One step for (B, in) inputs."""
-        projected = self.cells[0].project_inputs(inputs).T
-        return self._step_projected(projected, states, products)
+        new: list[torch.Tensor] = []
+        for cell, state, product in zip(self.cells, states, products, strict=True):
+            below = inputs if not new else new[-1]
+            new.append(cell.step(cell.project_inputs(below.T), state, product))
+        return new
 
 
 class Seq2SeqGRU(nn.Module):

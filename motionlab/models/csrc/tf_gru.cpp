@@ -13,6 +13,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <tuple>
 #include <type_traits>
 
@@ -138,26 +139,24 @@ MOTIONLAB_CLONES void gates_pass(int64_t begin, int64_t end, int64_t h, int64_t 
   }
 }
 
-// c = tanh(product + p_c); h - c; h' = c + u * (h - c)
+// c = tanh(product + p_c); h' = c + u * (h - c)
 template <typename c_t>
 MOTIONLAB_CLONES void candidate_pass(int64_t begin, int64_t end, int64_t batch,
                                      Rows<const c_t> product, Rows<const float> proj,
                                      Rows<const float> state, Rows<const float> update,
-                                     Rows<float> cand, Rows<float> state_minus_cand,
-                                     Rows<float> new_state) {
+                                     Rows<float> cand, Rows<float> new_state) {
   for (int64_t i = begin; i < end; ++i) {
     const c_t* p = product[i];
     const float* q = proj[i];
     const float* s = state[i];
     const float* u = update[i];
     float* c = cand[i];
-    float* smc = state_minus_cand[i];
     float* out = new_state[i];
     MOTIONLAB_SIMD
     for (int64_t b = 0; b < batch; ++b) {
-      c[b] = tanh_approx(load(p[b]) + q[b]);
-      smc[b] = s[b] - c[b];
-      out[b] = c[b] + u[b] * smc[b];
+      const float cb = tanh_approx(load(p[b]) + q[b]);
+      c[b] = cb;
+      out[b] = cb + u[b] * (s[b] - cb);
     }
   }
 }
@@ -165,15 +164,15 @@ MOTIONLAB_CLONES void candidate_pass(int64_t begin, int64_t end, int64_t batch,
 // From d h': d h (direct part), d p_c = tanh'(d h' (1 - u)), d p_u = sigmoid'(d h' (h - c))
 template <typename c_t>
 MOTIONLAB_CLONES void output_grad_pass(int64_t begin, int64_t end, int64_t h, int64_t batch,
-                                       Rows<const float> d_new, Rows<const float> gates,
-                                       Rows<const float> cand, Rows<const float> smc,
+                                       Rows<const float> d_new, Rows<const float> state,
+                                       Rows<const float> gates, Rows<const float> cand,
                                        Rows<float> d_state, Rows<float> d_proj,
                                        Rows<c_t> d_gates_c, Rows<c_t> d_cand_c) {
   for (int64_t i = begin; i < end; ++i) {
     const float* dn = d_new[i];
+    const float* s = state[i];
     const float* u = gates[h + i];
     const float* c = cand[i];
-    const float* m = smc[i];
     float* ds = d_state[i];
     float* du = d_proj[h + i];
     float* dc = d_proj[2 * h + i];
@@ -181,11 +180,14 @@ MOTIONLAB_CLONES void output_grad_pass(int64_t begin, int64_t end, int64_t h, in
     c_t* dc_c = d_cand_c[i];
     MOTIONLAB_SIMD
     for (int64_t b = 0; b < batch; ++b) {
-      ds[b] = dn[b] * u[b];
-      dc[b] = (dn[b] - ds[b]) * (1.0f - c[b] * c[b]);
-      store(dc_c[b], dc[b]);
-      du[b] = (dn[b] * m[b]) * (1.0f - u[b]) * u[b];
-      store(du_c[b], du[b]);
+      const float direct = dn[b] * u[b];
+      ds[b] = direct;
+      const float dcb = (dn[b] - direct) * (1.0f - c[b] * c[b]);
+      dc[b] = dcb;
+      store(dc_c[b], dcb);
+      const float dub = (dn[b] * (s[b] - c[b])) * (1.0f - u[b]) * u[b];
+      du[b] = dub;
+      store(du_c[b], dub);
     }
   }
 }
@@ -195,8 +197,7 @@ template <typename c_t>
 MOTIONLAB_CLONES void reset_grad_pass(int64_t begin, int64_t end, int64_t batch,
                                       Rows<const c_t> d_reset_state, Rows<const float> state,
                                       Rows<const float> reset, Rows<float> d_state,
-                                      Rows<float> d_reset, Rows<c_t> d_reset_c,
-                                      bool state_grad) {
+                                      Rows<float> d_reset, Rows<c_t> d_reset_c) {
   for (int64_t i = begin; i < end; ++i) {
     const c_t* g = d_reset_state[i];
     const float* s = state[i];
@@ -207,9 +208,10 @@ MOTIONLAB_CLONES void reset_grad_pass(int64_t begin, int64_t end, int64_t batch,
     MOTIONLAB_SIMD
     for (int64_t b = 0; b < batch; ++b) {
       const float grad = load(g[b]);
-      dr[b] = (grad * s[b]) * (1.0f - r[b]) * r[b];
-      store(dr_c[b], dr[b]);
-      if (state_grad) ds[b] = ds[b] + grad * r[b];
+      const float drb = (grad * s[b]) * (1.0f - r[b]) * r[b];
+      dr[b] = drb;
+      store(dr_c[b], drb);
+      ds[b] = ds[b] + grad * r[b];
     }
   }
 }
@@ -230,68 +232,44 @@ void over_rows(int64_t rows, const F& pass) {
   at::parallel_for(0, rows, kGrainRows, pass);
 }
 
-// --- the ops ------------------------------------------------------------------------------
+// --- one step, into the caller's tensors ---------------------------------------------------
+// All tensors feature-major (features, B) with contiguous rows, slices of per-sequence
+// buffers allowed; c_t is the weights' storage type.
 
 template <typename c_t>
-std::tuple<Tensor, Tensor, Tensor, Tensor> forward_impl(const Tensor& projected,
-                                                        const Tensor& state_in,
-                                                        const Tensor& gate_weight,
-                                                        const Tensor& candidate_weight,
-                                                        Tensor& state_c, Tensor& reset_state_c) {
-  const Tensor state = state_in.contiguous();
-  const Tensor proj = has_unit_stride_rows(projected) ? projected : projected.contiguous();
+void forward_step(const Tensor& proj, const Tensor& state, const Tensor& gate_weight,
+                  const Tensor& candidate_weight, const Tensor& state_c,
+                  const Tensor& reset_state_c, const Tensor& gates, const Tensor& cand,
+                  const Tensor& new_state) {
   const int64_t h = state.size(0), batch = state.size(1);
   state_c.copy_(state);
   const Tensor gate_product = at::mm(gate_weight, state_c);
-  Tensor gates = at::empty({2 * h, batch}, state.options());
   over_rows(h, [&](int64_t begin, int64_t end) {
     gates_pass<c_t>(begin, end, h, batch, rows_of<const c_t>(gate_product),
                     rows_of<const float>(proj), rows_of<const float>(state),
                     rows_of<float>(gates), rows_of<c_t>(reset_state_c));
   });
   const Tensor candidate_product = at::mm(candidate_weight, reset_state_c);
-  Tensor cand = at::empty_like(state), state_minus_cand = at::empty_like(state);
-  Tensor new_state = at::empty_like(state);
   over_rows(h, [&](int64_t begin, int64_t end) {
     candidate_pass<c_t>(begin, end, batch, rows_of<const c_t>(candidate_product),
                         rows_of<const float>(proj, 2 * h), rows_of<const float>(state),
                         rows_of<const float>(gates, h), rows_of<float>(cand),
-                        rows_of<float>(state_minus_cand), rows_of<float>(new_state));
+                        rows_of<float>(new_state));
   });
-  return {new_state, gates, cand, state_minus_cand};
 }
 
-// h' = u*h + (1-u)*c, c = tanh(W_c (r*h) + p_c), [r; u] = sigmoid(W_g h + p_g).
-// Writes the two products' inputs, cast to the weights' dtype, into state_c and
-// reset_state_c (the caller keeps them for the weight gradients); returns the new
-// state and what the backward needs: gates, c, h - c.
-std::tuple<Tensor, Tensor, Tensor, Tensor> tf_gru_forward(
-    const Tensor& projected, const Tensor& state, const Tensor& gate_weight,
-    const Tensor& candidate_weight, Tensor state_c, Tensor reset_state_c) {
-  TORCH_CHECK(state.scalar_type() == at::kFloat && projected.scalar_type() == at::kFloat,
-              "tf_gru_forward: state and projected inputs must be float32");
-  if (gate_weight.scalar_type() == at::kBFloat16) {
-    return forward_impl<uint16_t>(projected, state, gate_weight, candidate_weight, state_c,
-                                  reset_state_c);
-  }
-  TORCH_CHECK(gate_weight.scalar_type() == at::kFloat,
-              "tf_gru_forward: weights must be float32 or bfloat16");
-  return forward_impl<float>(projected, state, gate_weight, candidate_weight, state_c,
-                             reset_state_c);
-}
-
+// Returns the state's gradient (undefined unless state_grad).
 template <typename c_t>
-Tensor backward_impl(const Tensor& d_new_in, const Tensor& state, const Tensor& gates,
-                     const Tensor& cand, const Tensor& smc, const Tensor& gate_weight_t,
-                     const Tensor& candidate_weight_t, Tensor& d_projected, Tensor& d_gates_c,
-                     Tensor& d_cand_c, bool state_grad) {
-  const Tensor d_new = d_new_in.contiguous();
+Tensor backward_step(const Tensor& d_new, const Tensor& state, const Tensor& gates,
+                     const Tensor& cand, const Tensor& gate_weight_t,
+                     const Tensor& candidate_weight_t, const Tensor& d_projected,
+                     const Tensor& d_gates_c, const Tensor& d_cand_c, bool state_grad) {
   const int64_t h = state.size(0), batch = state.size(1);
-  Tensor d_state = at::empty_like(state);
+  Tensor d_state = at::empty({h, batch}, state.options());
   over_rows(h, [&](int64_t begin, int64_t end) {
     output_grad_pass<c_t>(begin, end, h, batch, rows_of<const float>(d_new),
-                          rows_of<const float>(gates), rows_of<const float>(cand),
-                          rows_of<const float>(smc), rows_of<float>(d_state),
+                          rows_of<const float>(state), rows_of<const float>(gates),
+                          rows_of<const float>(cand), rows_of<float>(d_state),
                           rows_of<float>(d_projected), rows_of<c_t>(d_gates_c),
                           rows_of<c_t>(d_cand_c));
   });
@@ -300,7 +278,7 @@ Tensor backward_impl(const Tensor& d_new_in, const Tensor& state, const Tensor& 
     reset_grad_pass<c_t>(begin, end, batch, rows_of<const c_t>(d_reset_state),
                          rows_of<const float>(state), rows_of<const float>(gates),
                          rows_of<float>(d_state), rows_of<float>(d_projected),
-                         rows_of<c_t>(d_gates_c), state_grad);
+                         rows_of<c_t>(d_gates_c));
   });
   if (!state_grad) return Tensor();
   if constexpr (std::is_same_v<c_t, float>) {
@@ -315,20 +293,109 @@ Tensor backward_impl(const Tensor& d_new_in, const Tensor& state, const Tensor& 
   return d_state;
 }
 
+Tensor with_rows(const Tensor& t) { return has_unit_stride_rows(t) ? t : t.contiguous(); }
+
+void check_types(const Tensor& state, const Tensor& weight, const char* op) {
+  TORCH_CHECK(state.scalar_type() == at::kFloat, op, ": the state must be float32");
+  TORCH_CHECK(weight.scalar_type() == at::kFloat || weight.scalar_type() == at::kBFloat16, op,
+              ": the weights must be float32 or bfloat16");
+}
+
+template <typename F>
+auto by_weight_type(const Tensor& weight, const F& f) {
+  if (weight.scalar_type() == at::kBFloat16) return f(uint16_t{});
+  return f(float{});
+}
+
+// --- the ops --------------------------------------------------------------------------------
+
+// h' = u*h + (1-u)*c, c = tanh(W_c (r*h) + p_c), [r; u] = sigmoid(W_g h + p_g), for
+// projected (3H, B) and state (H, B). Writes the two products' inputs, cast to the
+// weights' dtype, into state_c and reset_state_c (the caller keeps them for the weight
+// gradients); returns the new state and what the backward needs: gates [r; u] and c.
+std::tuple<Tensor, Tensor, Tensor> tf_gru_forward(const Tensor& projected, const Tensor& state,
+                                                  const Tensor& gate_weight,
+                                                  const Tensor& candidate_weight,
+                                                  Tensor state_c, Tensor reset_state_c) {
+  check_types(state, gate_weight, "tf_gru_forward");
+  const Tensor s = state.contiguous();
+  const int64_t h = s.size(0), batch = s.size(1);
+  Tensor gates = at::empty({2 * h, batch}, s.options());
+  Tensor cand = at::empty_like(s), new_state = at::empty_like(s);
+  by_weight_type(gate_weight, [&](auto c) {
+    forward_step<decltype(c)>(with_rows(projected), s, gate_weight, candidate_weight, state_c,
+                              reset_state_c, gates, cand, new_state);
+  });
+  return {new_state, gates, cand};
+}
+
 // The chain rule of tf_gru_forward. Writes the gradient of `projected` into d_projected
 // (3H, B) and the products' output gradients, in the weights' dtype, into d_gates_c and
 // d_cand_c; returns the state's gradient (undefined unless state_grad).
 Tensor tf_gru_backward(const Tensor& d_new, const Tensor& state, const Tensor& gates,
-                       const Tensor& cand, const Tensor& state_minus_cand,
-                       const Tensor& gate_weight_t, const Tensor& candidate_weight_t,
-                       Tensor d_projected, Tensor d_gates_c, Tensor d_cand_c, bool state_grad) {
-  if (gate_weight_t.scalar_type() == at::kBFloat16) {
-    return backward_impl<uint16_t>(d_new, state, gates, cand, state_minus_cand, gate_weight_t,
-                                   candidate_weight_t, d_projected, d_gates_c, d_cand_c,
-                                   state_grad);
-  }
-  return backward_impl<float>(d_new, state, gates, cand, state_minus_cand, gate_weight_t,
-                              candidate_weight_t, d_projected, d_gates_c, d_cand_c, state_grad);
+                       const Tensor& cand, const Tensor& gate_weight_t,
+                       const Tensor& candidate_weight_t, Tensor d_projected, Tensor d_gates_c,
+                       Tensor d_cand_c, bool state_grad) {
+  check_types(state, gate_weight_t, "tf_gru_backward");
+  return by_weight_type(gate_weight_t, [&](auto c) {
+    return backward_step<decltype(c)>(with_rows(d_new), state, gates, cand, gate_weight_t,
+                                      candidate_weight_t, d_projected, d_gates_c, d_cand_c,
+                                      state_grad);
+  });
+}
+
+// tf_gru_forward over T steps: projected (3H, T, B), the initial state (H, B), slots
+// (H, T, B). Returns every state (H, T + 1, B), the initial one first, the gates
+// (2H, T, B) and candidates (H, T, B): one call, no interpreter between steps.
+std::tuple<Tensor, Tensor, Tensor> tf_gru_sequence_forward(const Tensor& projected,
+                                                           const Tensor& state,
+                                                           const Tensor& gate_weight,
+                                                           const Tensor& candidate_weight,
+                                                           Tensor state_c,
+                                                           Tensor reset_state_c) {
+  check_types(state, gate_weight, "tf_gru_sequence_forward");
+  const int64_t h = state.size(0), steps = projected.size(1), batch = state.size(1);
+  Tensor states = at::empty({h, steps + 1, batch}, state.options());
+  Tensor gates = at::empty({2 * h, steps, batch}, state.options());
+  Tensor cand = at::empty({h, steps, batch}, state.options());
+  states.select(1, 0).copy_(state);
+  by_weight_type(gate_weight, [&](auto c) {
+    for (int64_t t = 0; t < steps; ++t) {
+      forward_step<decltype(c)>(with_rows(projected.select(1, t)), states.select(1, t),
+                                gate_weight, candidate_weight, state_c.select(1, t),
+                                reset_state_c.select(1, t), gates.select(1, t),
+                                cand.select(1, t), states.select(1, t + 1));
+    }
+  });
+  return {states, gates, cand};
+}
+
+// The chain rule of tf_gru_sequence_forward, last step first. d_outputs (H, T, B) are
+// the gradients of states 1..T (if the outputs were used), d_final that of state T (if
+// it was); writes d_projected (3H, T, B) and the products' output gradients into the
+// (N, T, B) slots; returns the initial state's gradient (undefined unless state_grad).
+Tensor tf_gru_sequence_backward(const std::optional<Tensor>& d_outputs,
+                                const std::optional<Tensor>& d_final, const Tensor& states,
+                                const Tensor& gates, const Tensor& cand,
+                                const Tensor& gate_weight_t, const Tensor& candidate_weight_t,
+                                Tensor d_projected, Tensor d_gates_c, Tensor d_cand_c,
+                                bool state_grad) {
+  check_types(states, gate_weight_t, "tf_gru_sequence_backward");
+  const int64_t h = states.size(0), steps = gates.size(1), batch = states.size(2);
+  const bool has_outputs = d_outputs.has_value() && d_outputs->defined();
+  Tensor carry = d_final.has_value() && d_final->defined()
+                     ? d_final->contiguous()
+                     : at::zeros({h, batch}, states.options());
+  return by_weight_type(gate_weight_t, [&](auto c) {
+    for (int64_t t = steps - 1; t >= 0; --t) {
+      const Tensor d_new = has_outputs ? carry + d_outputs->select(1, t) : carry;
+      carry = backward_step<decltype(c)>(
+          d_new, states.select(1, t), gates.select(1, t), cand.select(1, t), gate_weight_t,
+          candidate_weight_t, d_projected.select(1, t), d_gates_c.select(1, t),
+          d_cand_c.select(1, t), state_grad || t > 0);
+    }
+    return carry;
+  });
 }
 
 template <typename out_t>
@@ -375,10 +442,18 @@ TORCH_LIBRARY(motionlab, m) {
   m.def(
       "tf_gru_forward(Tensor projected, Tensor state, Tensor gate_weight, "
       "Tensor candidate_weight, Tensor(a!) state_c, Tensor(b!) reset_state_c) "
-      "-> (Tensor, Tensor, Tensor, Tensor)");
+      "-> (Tensor, Tensor, Tensor)");
   m.def(
       "tf_gru_backward(Tensor d_new, Tensor state, Tensor gates, Tensor cand, "
-      "Tensor state_minus_cand, Tensor gate_weight_t, Tensor candidate_weight_t, "
+      "Tensor gate_weight_t, Tensor candidate_weight_t, Tensor(a!) d_projected, "
+      "Tensor(b!) d_gates_c, Tensor(c!) d_cand_c, bool state_grad) -> Tensor");
+  m.def(
+      "tf_gru_sequence_forward(Tensor projected, Tensor state, Tensor gate_weight, "
+      "Tensor candidate_weight, Tensor(a!) state_c, Tensor(b!) reset_state_c) "
+      "-> (Tensor, Tensor, Tensor)");
+  m.def(
+      "tf_gru_sequence_backward(Tensor? d_outputs, Tensor? d_final, Tensor states, "
+      "Tensor gates, Tensor cand, Tensor gate_weight_t, Tensor candidate_weight_t, "
       "Tensor(a!) d_projected, Tensor(b!) d_gates_c, Tensor(c!) d_cand_c, bool state_grad) "
       "-> Tensor");
   m.def("transposed_copy(Tensor weight, ScalarType dtype) -> Tensor");
@@ -387,5 +462,7 @@ TORCH_LIBRARY(motionlab, m) {
 TORCH_LIBRARY_IMPL(motionlab, CPU, m) {
   m.impl("tf_gru_forward", &tf_gru_forward);
   m.impl("tf_gru_backward", &tf_gru_backward);
+  m.impl("tf_gru_sequence_forward", &tf_gru_sequence_forward);
+  m.impl("tf_gru_sequence_backward", &tf_gru_sequence_backward);
   m.impl("transposed_copy", &transposed_copy);
 }
