@@ -113,7 +113,7 @@ def test_sequence_forward_matches_the_python_steps(ops, dtype) -> None:
     for t in range(9):
         step = _forward(gru_step.forward, inputs[0][:, t], state, *inputs[2:])
         state = step[0]
-        assert torch.equal(step[0], reference[0][:, t + 1])
+        assert torch.equal(step[0], reference[0][t + 1])
     atol = 8e-3 if dtype == torch.bfloat16 else 2e-6
     for a, b in zip(fast, reference, strict=True):
         torch.testing.assert_close(a.float(), b.float(), rtol=0, atol=atol)
@@ -126,7 +126,7 @@ def test_sequence_backward_matches_the_python_steps(ops, dtype, given) -> None:
     projected, state, gw, cw = _sequence_inputs(h, steps, batch, dtype)
     states, gates, cand, *_ = _run_sequence(gru_step.sequence_forward, projected, state, gw, cw)
     g = torch.Generator().manual_seed(5)
-    d_outputs = torch.randn(h, steps, batch, generator=g) if given != "final" else None
+    d_outputs = torch.randn(steps, h, batch, generator=g) if given != "final" else None
     d_final = torch.randn(h, batch, generator=g) if given != "outputs" else None
 
     def run(implementation):

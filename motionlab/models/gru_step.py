@@ -107,18 +107,19 @@ def sequence_forward(
     reset_state_c: torch.Tensor,
 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
     """:func:`forward` over T steps: projected (3H, T, B), slots (H, T, B). Returns every
-    state (H, T + 1, B), the initial one first, the gates and the candidates."""
-    h, steps = state.shape[0], projected.shape[1]
-    states = state.new_empty(h, steps + 1, state.shape[1])
-    gates = state.new_empty(2 * h, steps, state.shape[1])
-    cand = state.new_empty(h, steps, state.shape[1])
-    states[:, 0] = state
+    state (T + 1, H, B), the initial one first, the gates (T, 2H, B) and the candidates
+    (T, H, B), time-major (see the C++ twin for why)."""
+    h, steps, batch = state.shape[0], projected.shape[1], state.shape[1]
+    states = state.new_empty(steps + 1, h, batch)
+    gates = state.new_empty(steps, 2 * h, batch)
+    cand = state.new_empty(steps, h, batch)
+    states[0] = state
     for t in range(steps):
         outputs = forward(
-            projected[:, t], states[:, t], gate_weight, candidate_weight,
+            projected[:, t], states[t], gate_weight, candidate_weight,
             state_c[:, t], reset_state_c[:, t],
         )  # fmt: skip
-        states[:, t + 1], gates[:, t], cand[:, t] = outputs
+        states[t + 1], gates[t], cand[t] = outputs
     return states, gates, cand
 
 
@@ -135,13 +136,14 @@ def sequence_backward(
     d_cand_c: torch.Tensor,
     state_grad: bool,
 ) -> torch.Tensor | None:
-    """The chain rule of :func:`sequence_forward`, last step first: ``d_outputs`` are the
-    gradients of states 1..T, ``d_final`` that of state T (either may be None)."""
-    carry = d_final if d_final is not None else states.new_zeros(states.shape[::2])
-    for t in reversed(range(gates.shape[1])):
-        d_new = carry if d_outputs is None else carry + d_outputs[:, t]
+    """The chain rule of :func:`sequence_forward`, last step first: ``d_outputs``
+    (T, H, B) are the gradients of states 1..T, ``d_final`` (H, B) that of state T (either
+    may be None)."""
+    carry = d_final if d_final is not None else states.new_zeros(states.shape[1:])
+    for t in reversed(range(gates.shape[0])):
+        d_new = carry if d_outputs is None else carry + d_outputs[t]
         carry = backward(
-            d_new, states[:, t], gates[:, t], cand[:, t], gate_weight_t, candidate_weight_t,
+            d_new, states[t], gates[t], cand[t], gate_weight_t, candidate_weight_t,
             d_projected[:, t], d_gates_c[:, t], d_cand_c[:, t], state_grad or t > 0,
         )  # fmt: skip
     return carry
@@ -231,14 +233,14 @@ class _TFGRUSequence(Function):
         )
         ctx.save_for_backward(states, gates, cand)
         ctx.uses = (gate, gate_first), (candidate, candidate_first)
-        return states[:, 1:], states[:, -1].T
+        return states[1:], states[-1].T
 
     @staticmethod
     def backward(ctx, d_outputs: torch.Tensor | None, d_final: torch.Tensor | None):  # type: ignore[override]
         states, gates, cand = ctx.saved_tensors
         (gate, gate_first), (candidate, candidate_first) = ctx.uses
-        steps = gates.shape[1]
-        d_projected = states.new_empty(3 * states.shape[0], steps, states.shape[2])
+        steps, batch = gates.shape[0], states.shape[2]
+        d_projected = states.new_empty(3 * states.shape[1], steps, batch)
         d_state = ctx.run_backward(
             None if d_outputs is None else d_outputs.contiguous(),
             None if d_final is None else d_final.T.contiguous(),
@@ -294,7 +296,7 @@ def tf_gru_sequence(
     projected: torch.Tensor, state: torch.Tensor, gate: DeferredWeight, candidate: DeferredWeight
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """:func:`tf_gru_step` over a whole sequence: ``projected`` (3H, T, B) -> every new
-    state, feature-major (H, T, B), and the last one as (B, H)."""
+    state, time-major (T, H, B), and the last one as (B, H)."""
     projected = projected.to(state.dtype)
     if _needs_graph(projected, state, weights=(gate, candidate)):
         return _TFGRUSequence.apply(
@@ -307,4 +309,4 @@ def tf_gru_sequence(
     states, *_ = run_forward(
         projected, state, gate.weight, candidate.weight, state_c, reset_state_c
     )
-    return states[:, 1:], states[:, -1].T
+    return states[1:], states[-1].T

@@ -147,10 +147,9 @@ class StackedGRU(nn.Module):
             # result would only be cast back)
             with torch.autocast(inputs.device.type, enabled=False):
                 projected = cell.project_inputs(layer_inputs.to(state))
-            layer_inputs, final = tf_gru_sequence(
-                projected, state, product.gates, product.candidate
-            )
+            outputs, final = tf_gru_sequence(projected, state, product.gates, product.candidate)
             finals.append(final)
+            layer_inputs = outputs.transpose(0, 1)  # (H, T, B) for the layer above
         return finals
 
     def forward(

@@ -344,9 +344,11 @@ Tensor tf_gru_backward(const Tensor& d_new, const Tensor& state, const Tensor& g
   });
 }
 
-// tf_gru_forward over T steps: projected (3H, T, B), the initial state (H, B), slots
-// (H, T, B). Returns every state (H, T + 1, B), the initial one first, the gates
-// (2H, T, B) and candidates (H, T, B): one call, no interpreter between steps.
+// tf_gru_forward over T steps: projected (3H, T, B) and slots (H, T, B), the layout the
+// weight-gradient products want; the initial state (H, B). Returns every state
+// (T + 1, H, B), the initial one first, the gates (T, 2H, B) and candidates (T, H, B):
+// time-major, so that each step's elementwise passes stream contiguous memory (strided
+// rows made them twice as slow). One call, no interpreter between steps.
 std::tuple<Tensor, Tensor, Tensor> tf_gru_sequence_forward(const Tensor& projected,
                                                            const Tensor& state,
                                                            const Tensor& gate_weight,
@@ -355,22 +357,21 @@ std::tuple<Tensor, Tensor, Tensor> tf_gru_sequence_forward(const Tensor& project
                                                            Tensor reset_state_c) {
   check_types(state, gate_weight, "tf_gru_sequence_forward");
   const int64_t h = state.size(0), steps = projected.size(1), batch = state.size(1);
-  Tensor states = at::empty({h, steps + 1, batch}, state.options());
-  Tensor gates = at::empty({2 * h, steps, batch}, state.options());
-  Tensor cand = at::empty({h, steps, batch}, state.options());
-  states.select(1, 0).copy_(state);
+  Tensor states = at::empty({steps + 1, h, batch}, state.options());
+  Tensor gates = at::empty({steps, 2 * h, batch}, state.options());
+  Tensor cand = at::empty({steps, h, batch}, state.options());
+  states[0].copy_(state);
   by_weight_type(gate_weight, [&](auto c) {
     for (int64_t t = 0; t < steps; ++t) {
-      forward_step<decltype(c)>(with_rows(projected.select(1, t)), states.select(1, t),
-                                gate_weight, candidate_weight, state_c.select(1, t),
-                                reset_state_c.select(1, t), gates.select(1, t),
-                                cand.select(1, t), states.select(1, t + 1));
+      forward_step<decltype(c)>(with_rows(projected.select(1, t)), states[t], gate_weight,
+                                candidate_weight, state_c.select(1, t),
+                                reset_state_c.select(1, t), gates[t], cand[t], states[t + 1]);
     }
   });
   return {states, gates, cand};
 }
 
-// The chain rule of tf_gru_sequence_forward, last step first. d_outputs (H, T, B) are
+// The chain rule of tf_gru_sequence_forward, last step first. d_outputs (T, H, B) are
 // the gradients of states 1..T (if the outputs were used), d_final that of state T (if
 // it was); writes d_projected (3H, T, B) and the products' output gradients into the
 // (N, T, B) slots; returns the initial state's gradient (undefined unless state_grad).
@@ -381,18 +382,18 @@ Tensor tf_gru_sequence_backward(const std::optional<Tensor>& d_outputs,
                                 Tensor d_projected, Tensor d_gates_c, Tensor d_cand_c,
                                 bool state_grad) {
   check_types(states, gate_weight_t, "tf_gru_sequence_backward");
-  const int64_t h = states.size(0), steps = gates.size(1), batch = states.size(2);
+  const int64_t h = states.size(1), steps = gates.size(0), batch = states.size(2);
   const bool has_outputs = d_outputs.has_value() && d_outputs->defined();
   Tensor carry = d_final.has_value() && d_final->defined()
                      ? d_final->contiguous()
                      : at::zeros({h, batch}, states.options());
   return by_weight_type(gate_weight_t, [&](auto c) {
     for (int64_t t = steps - 1; t >= 0; --t) {
-      const Tensor d_new = has_outputs ? carry + d_outputs->select(1, t) : carry;
-      carry = backward_step<decltype(c)>(
-          d_new, states.select(1, t), gates.select(1, t), cand.select(1, t), gate_weight_t,
-          candidate_weight_t, d_projected.select(1, t), d_gates_c.select(1, t),
-          d_cand_c.select(1, t), state_grad || t > 0);
+      const Tensor d_new = has_outputs ? carry + (*d_outputs)[t] : carry;
+      carry = backward_step<decltype(c)>(d_new, states[t], gates[t], cand[t], gate_weight_t,
+                                         candidate_weight_t, d_projected.select(1, t),
+                                         d_gates_c.select(1, t), d_cand_c.select(1, t),
+                                         state_grad || t > 0);
     }
     return carry;
   });
