@@ -139,12 +139,15 @@ MOTIONLAB_CLONES void gates_pass(int64_t begin, int64_t end, int64_t h, int64_t 
   }
 }
 
-// c = tanh(product + p_c); h' = c + u * (h - c)
+// c = tanh(product + p_c); h' = c + u * (h - c), also cast into the next step's
+// product input when there is one (saving a pass over h' there)
 template <typename c_t>
 MOTIONLAB_CLONES void candidate_pass(int64_t begin, int64_t end, int64_t batch,
                                      Rows<const c_t> product, Rows<const float> proj,
                                      Rows<const float> state, Rows<const float> update,
-                                     Rows<float> cand, Rows<float> new_state) {
+                                     Rows<float> cand, Rows<float> new_state,
+                                     Rows<c_t> next_state_c) {
+  const bool next = next_state_c.data != nullptr;
   for (int64_t i = begin; i < end; ++i) {
     const c_t* p = product[i];
     const float* q = proj[i];
@@ -152,11 +155,14 @@ MOTIONLAB_CLONES void candidate_pass(int64_t begin, int64_t end, int64_t batch,
     const float* u = update[i];
     float* c = cand[i];
     float* out = new_state[i];
+    c_t* out_c = next ? next_state_c[i] : nullptr;
     MOTIONLAB_SIMD
     for (int64_t b = 0; b < batch; ++b) {
       const float cb = tanh_approx(load(p[b]) + q[b]);
       c[b] = cb;
-      out[b] = cb + u[b] * (s[b] - cb);
+      const float hb = cb + u[b] * (s[b] - cb);
+      out[b] = hb;
+      if (next) store(out_c[b], hb);
     }
   }
 }
@@ -236,13 +242,14 @@ void over_rows(int64_t rows, const F& pass) {
 // All tensors feature-major (features, B) with contiguous rows, slices of per-sequence
 // buffers allowed; c_t is the weights' storage type.
 
+// state_c must already hold the state, cast (the previous step writes it); next_state_c,
+// if defined, receives the new state, cast, for the step after.
 template <typename c_t>
 void forward_step(const Tensor& proj, const Tensor& state, const Tensor& gate_weight,
                   const Tensor& candidate_weight, const Tensor& state_c,
                   const Tensor& reset_state_c, const Tensor& gates, const Tensor& cand,
-                  const Tensor& new_state) {
+                  const Tensor& new_state, const Tensor& next_state_c) {
   const int64_t h = state.size(0), batch = state.size(1);
-  state_c.copy_(state);
   const Tensor gate_product = at::mm(gate_weight, state_c);
   over_rows(h, [&](int64_t begin, int64_t end) {
     gates_pass<c_t>(begin, end, h, batch, rows_of<const c_t>(gate_product),
@@ -250,11 +257,12 @@ void forward_step(const Tensor& proj, const Tensor& state, const Tensor& gate_we
                     rows_of<float>(gates), rows_of<c_t>(reset_state_c));
   });
   const Tensor candidate_product = at::mm(candidate_weight, reset_state_c);
+  const Rows<c_t> next = next_state_c.defined() ? rows_of<c_t>(next_state_c) : Rows<c_t>{};
   over_rows(h, [&](int64_t begin, int64_t end) {
     candidate_pass<c_t>(begin, end, batch, rows_of<const c_t>(candidate_product),
                         rows_of<const float>(proj, 2 * h), rows_of<const float>(state),
                         rows_of<const float>(gates, h), rows_of<float>(cand),
-                        rows_of<float>(new_state));
+                        rows_of<float>(new_state), next);
   });
 }
 
@@ -323,8 +331,9 @@ std::tuple<Tensor, Tensor, Tensor> tf_gru_forward(const Tensor& projected, const
   Tensor gates = at::empty({2 * h, batch}, s.options());
   Tensor cand = at::empty_like(s), new_state = at::empty_like(s);
   by_weight_type(gate_weight, [&](auto c) {
+    state_c.copy_(s);
     forward_step<decltype(c)>(with_rows(projected), s, gate_weight, candidate_weight, state_c,
-                              reset_state_c, gates, cand, new_state);
+                              reset_state_c, gates, cand, new_state, Tensor());
   });
   return {new_state, gates, cand};
 }
@@ -361,11 +370,14 @@ std::tuple<Tensor, Tensor, Tensor> tf_gru_sequence_forward(const Tensor& project
   Tensor gates = at::empty({steps, 2 * h, batch}, state.options());
   Tensor cand = at::empty({steps, h, batch}, state.options());
   states[0].copy_(state);
+  state_c.select(1, 0).copy_(state);
   by_weight_type(gate_weight, [&](auto c) {
     for (int64_t t = 0; t < steps; ++t) {
+      const Tensor next_state_c = t + 1 < steps ? state_c.select(1, t + 1) : Tensor();
       forward_step<decltype(c)>(with_rows(projected.select(1, t)), states[t], gate_weight,
                                 candidate_weight, state_c.select(1, t),
-                                reset_state_c.select(1, t), gates[t], cand[t], states[t + 1]);
+                                reset_state_c.select(1, t), gates[t], cand[t], states[t + 1],
+                                next_state_c);
     }
   });
   return {states, gates, cand};
