@@ -7,7 +7,7 @@ import math
 import pytest
 import torch
 
-from motionlab.models import Seq2SeqGRU, TFGRUCell
+from motionlab.models import Seq2SeqGRU, TFGRUCell, seq2seq
 
 torch.manual_seed(0)
 
@@ -70,36 +70,45 @@ def test_prediction_length_is_free() -> None:
     assert model(torch.randn(2, 50, 12), 3).shape == (2, 3, 12)
 
 
-def captured_layer_outputs(model: Seq2SeqGRU, run) -> list[torch.Tensor]:
+def captured_layer_outputs(model: Seq2SeqGRU, run, monkeypatch) -> list[torch.Tensor]:
+    """The output layer's result at every decoder step, gradients retained."""
     outputs: list[torch.Tensor] = []
+    apply_layer = seq2seq.deferred_linear
 
-    def keep(_module, _inputs, output):
-        output.retain_grad()
-        outputs.append(output)
+    def keep(x, weight, bias):
+        output = apply_layer(x, weight, bias)
+        if bias is model.output.bias:
+            output.retain_grad()
+            outputs.append(output)
+        return output
 
-    handle = model.output.register_forward_hook(keep)
+    monkeypatch.setattr(seq2seq, "deferred_linear", keep)
     run()
-    handle.remove()
+    monkeypatch.undo()
     return outputs
 
 
-def test_sampling_gradient_flows_through_fed_back_predictions() -> None:
+def test_sampling_gradient_flows_through_fed_back_predictions(monkeypatch) -> None:
     model = Seq2SeqGRU(6, 8, decoding="sampling")
     observed = torch.randn(2, 50, 6)
     holder = {}
-    outputs = captured_layer_outputs(model, lambda: holder.update(y=model(observed, 3)))
+    outputs = captured_layer_outputs(
+        model, lambda: holder.update(y=model(observed, 3)), monkeypatch
+    )
+    assert len(outputs) == 3
     holder["y"][:, -1].sum().backward()
     # the first step's output reaches the last prediction only through being fed back
     assert outputs[0].grad is not None and outputs[0].grad.abs().sum() > 0
 
 
-def test_supervised_decoding_feeds_ground_truth() -> None:
+def test_supervised_decoding_feeds_ground_truth(monkeypatch) -> None:
     model = Seq2SeqGRU(6, 8, decoding="supervised")
     observed, targets = torch.randn(2, 50, 6), torch.randn(2, 3, 6)
     holder = {}
     outputs = captured_layer_outputs(
-        model, lambda: holder.update(y=model(observed, 3, targets=targets))
+        model, lambda: holder.update(y=model(observed, 3, targets=targets)), monkeypatch
     )
+    assert len(outputs) == 3
     holder["y"][:, -1].sum().backward()
     assert outputs[0].grad is None or outputs[0].grad.abs().sum() == 0
     changed = targets.clone()

@@ -106,10 +106,12 @@ class DeferredWeight:
     """
 
     @torch.compiler.disable  # see gru_step.tf_gru_step
-    def __init__(self, weight: torch.Tensor, uses: int = 1) -> None:
+    def __init__(self, weight: torch.Tensor, uses: int = 1, autocast: bool = True) -> None:
         device = weight.device.type
         self.dtype = (
-            torch.get_autocast_dtype(device) if torch.is_autocast_enabled(device) else weight.dtype
+            torch.get_autocast_dtype(device)
+            if autocast and torch.is_autocast_enabled(device)
+            else weight.dtype
         )
         self._source = weight.detach()
         with torch.no_grad():
@@ -142,8 +144,39 @@ class DeferredWeight:
         """``W.T`` contiguous, in the products' precision, for the steps' input gradients."""
         if self._transposed is None:
             ops = native.ops()
-            if ops is not None and native.supports(self._source, self.dtype):
+            if self.weight.T.is_contiguous():  # a transposed view of a stored matrix
+                self._transposed = self.weight.T
+            elif ops is not None and native.supports(self._source, self.dtype):
                 self._transposed = ops.transposed_copy(self._source, self.dtype)
             else:
                 self._transposed = self.weight.T.contiguous()
         return self._transposed
+
+
+class _DeferredLinear(Function):
+    @staticmethod
+    def forward(  # type: ignore[override]
+        ctx, x: torch.Tensor, _handle: torch.Tensor, bias: torch.Tensor, weight: DeferredWeight
+    ) -> torch.Tensor:
+        use, slot = weight.input_slots(1, x)
+        slot = slot[:, 0].copy_(x)
+        ctx.weight, ctx.use, ctx.x_dtype = weight, use, x.dtype
+        return torch.addmm(bias.to(weight.dtype)[:, None], weight.weight, slot)
+
+    @staticmethod
+    def backward(ctx, d_y: torch.Tensor):  # type: ignore[override]
+        weight: DeferredWeight = ctx.weight
+        d_y_c = weight.grad_slots(ctx.use, 1, d_y)[:, 0].copy_(d_y)
+        d_x = (weight.transposed() @ d_y_c).to(ctx.x_dtype) if ctx.needs_input_grad[0] else None
+        d_bias = d_y.sum(1) if ctx.needs_input_grad[2] else None
+        return d_x, None, d_bias, None
+
+
+@torch.compiler.disable  # see gru_step.tf_gru_step
+def deferred_linear(x: torch.Tensor, weight: DeferredWeight, bias: torch.Tensor) -> torch.Tensor:
+    """``W @ x + b`` for feature-major (in, B) ``x``, in the weight's compute precision:
+    a layer applied once per decoder step, its weight gradient one product per sequence
+    instead of one full-size outer product per step."""
+    if torch.is_grad_enabled() and (weight.requires_grad or x.requires_grad or bias.requires_grad):
+        return _DeferredLinear.apply(x, weight.handle, bias, weight)
+    return torch.addmm(bias.to(weight.dtype)[:, None], weight.weight, x.to(weight.dtype))

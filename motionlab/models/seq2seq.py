@@ -21,7 +21,7 @@ import torch
 from torch import nn
 
 from motionlab.errors import ConfigError
-from motionlab.models.deferred import DeferredWeight
+from motionlab.models.deferred import DeferredWeight, deferred_linear
 from motionlab.models.gru_step import tf_gru_sequence, tf_gru_step
 
 Init = Literal["tensorflow", "pytorch"]
@@ -111,12 +111,14 @@ def _upgrade_state_kernels(state_dict: dict, prefix: str, *_args) -> None:
 
 
 class CellProducts:
-    """The two state products of a cell over the ``uses`` steps of one sequence (weight
-    gradients deferred)."""
+    """A cell's products over the ``uses`` steps of one sequence, weight gradients
+    deferred: the two state products and, for steps whose inputs arrive one at a time
+    (the decoder's), the input projection, which stays fp32 under autocast."""
 
     def __init__(self, cell: TFGRUCell, uses: int) -> None:
         self.gates = DeferredWeight(cell.gate_state_weight, uses)
         self.candidate = DeferredWeight(cell.candidate_state_weight, uses)
+        self.inputs = DeferredWeight(cell.input_kernel.T, uses, autocast=False)
 
 
 class StackedGRU(nn.Module):
@@ -159,7 +161,9 @@ class StackedGRU(nn.Module):
         new: list[torch.Tensor] = []
         for cell, state, product in zip(self.cells, states, products, strict=True):
             below = inputs if not new else new[-1]
-            new.append(cell.step(cell.project_inputs(below.T), state, product))
+            # fp32 even under autocast, as in :meth:`run`
+            projected = deferred_linear(below.T.to(state), product.inputs, cell.bias)
+            new.append(cell.step(projected, state, product))
         return new
 
 
@@ -229,9 +233,11 @@ class Seq2SeqGRU(nn.Module):
         teacher = targets if self.decoding == "supervised" and targets is not None else None
         frame = observed[:, -1]
         outputs = []
+        # nn.Linear's numbers (autocast included), its weight gradient deferred
+        output = DeferredWeight(self.output.weight, future_frames)
         for t in range(future_frames):
             states = self.decoder(frame, states, decoder_products)
-            prediction = self.output(states[-1])
+            prediction = deferred_linear(states[-1].T, output, self.output.bias).T
             if self.residual:
                 prediction = prediction + frame
             outputs.append(prediction)
