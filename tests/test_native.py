@@ -147,8 +147,10 @@ def test_sequence_backward_matches_the_python_steps(ops, dtype, given) -> None:
 @pytest.mark.parametrize("dtype", [torch.float32, torch.bfloat16])
 def test_transposed_copy_is_exact(ops, dtype) -> None:
     weight = torch.randn(300, 70) * 1e3
-    copy = ops.transposed_copy(weight, dtype)
-    assert copy.is_contiguous() and torch.equal(copy, weight.T.to(dtype))
+    copy, none = ops.transposed_copy(weight, dtype)
+    assert copy.is_contiguous() and torch.equal(copy, weight.T.to(dtype)) and none is None
+    copy, cast = ops.transposed_copy(weight, dtype, True)
+    assert torch.equal(copy, weight.T.to(dtype)) and torch.equal(cast, weight.to(dtype))
 
 
 def test_sigmoid_and_tanh_are_accurate_everywhere(ops) -> None:

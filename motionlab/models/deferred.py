@@ -114,9 +114,20 @@ class DeferredWeight:
             else weight.dtype
         )
         self._source = weight.detach()
-        with torch.no_grad():
-            self.weight = weight.to(self.dtype)
         self._transposed: torch.Tensor | None = None
+        ops = native.ops()
+        if (
+            ops is not None
+            and self.dtype != weight.dtype
+            and torch.is_grad_enabled()
+            and weight.requires_grad
+            and native.supports(self._source, self.dtype)
+        ):
+            # training in bf16: cast and transposed copy in one read of the fp32 weight
+            self._transposed, self.weight = ops.transposed_copy(self._source, self.dtype, True)
+        else:
+            with torch.no_grad():
+                self.weight = weight.to(self.dtype)
         self.requires_grad = torch.is_grad_enabled() and weight.requires_grad
         self._record = _Record(*weight.shape, uses, self.dtype)
         self.handle = weight
@@ -147,7 +158,7 @@ class DeferredWeight:
             if self.weight.T.is_contiguous():  # a transposed view of a stored matrix
                 self._transposed = self.weight.T
             elif ops is not None and native.supports(self._source, self.dtype):
-                self._transposed = ops.transposed_copy(self._source, self.dtype)
+                self._transposed, _ = ops.transposed_copy(self._source, self.dtype)
             else:
                 self._transposed = self.weight.T.contiguous()
         return self._transposed

@@ -19,6 +19,7 @@ from typing import Literal
 
 import torch
 from torch import nn
+from torch.autograd import Function
 
 from motionlab.errors import ConfigError
 from motionlab.models.deferred import DeferredWeight, deferred_linear
@@ -82,7 +83,7 @@ class TFGRUCell(nn.Module):
         """Feature-major (in, B) -> (3H, B), or (in, T, B) -> (3H, T, B): the input part
         of every gate, biases included, for all steps in one product."""
         columns = inputs.reshape(self.input_size, -1)
-        projected = torch.addmm(self.bias[:, None], self.input_kernel.T, columns)
+        projected = _KernelTimesColumns.apply(columns, self.input_kernel, self.bias)
         return projected.view(3 * self.hidden_size, *inputs.shape[1:])
 
     def step(
@@ -98,6 +99,26 @@ class TFGRUCell(nn.Module):
     def forward(self, inputs: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
         """(B, in) inputs and (B, H) state -> the next state (B, H)."""
         return self.step(self.project_inputs(inputs.T), state)
+
+
+class _KernelTimesColumns(Function):
+    """``kernel.T @ x + bias`` for an (in, out) kernel and (in, N) columns. Autograd's
+    own backward of that product builds the kernel's gradient as (out, in) from a
+    transposed copy of the (out, N) output gradient; here it is ``x @ d.T``, in the
+    kernel's own layout."""
+
+    @staticmethod
+    def forward(ctx, x: torch.Tensor, kernel: torch.Tensor, bias: torch.Tensor) -> torch.Tensor:  # type: ignore[override]
+        ctx.save_for_backward(x, kernel)
+        return torch.addmm(bias[:, None], kernel.T, x)
+
+    @staticmethod
+    def backward(ctx, d_out: torch.Tensor):  # type: ignore[override]
+        x, kernel = ctx.saved_tensors
+        d_x = kernel @ d_out if ctx.needs_input_grad[0] else None
+        d_kernel = x @ d_out.T if ctx.needs_input_grad[1] else None
+        d_bias = d_out.sum(1) if ctx.needs_input_grad[2] else None
+        return d_x, d_kernel, d_bias
 
 
 def _upgrade_state_kernels(state_dict: dict, prefix: str, *_args) -> None:

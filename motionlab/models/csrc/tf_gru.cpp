@@ -411,9 +411,11 @@ Tensor tf_gru_sequence_backward(const std::optional<Tensor>& d_outputs,
   });
 }
 
+// Rows [begin, end) of src (rows, cols) into dst (cols, rows) and, if `cast` is not
+// null, into cast (rows, cols) as well: both from one read of the source.
 template <typename out_t>
-void transpose_rows(const float* src, out_t* dst, int64_t rows, int64_t cols, int64_t begin,
-                    int64_t end) {
+void transpose_rows(const float* src, out_t* dst, out_t* cast, int64_t rows, int64_t cols,
+                    int64_t begin, int64_t end) {
   constexpr int64_t tile = 32;  // a 32 x 32 fp32 tile is 4 KB: both sides stay in L1
   for (int64_t i0 = begin; i0 < end; i0 += tile) {
     const int64_t i1 = std::min(i0 + tile, end);
@@ -422,31 +424,40 @@ void transpose_rows(const float* src, out_t* dst, int64_t rows, int64_t cols, in
       for (int64_t j = j0; j < j1; ++j) {
         for (int64_t i = i0; i < i1; ++i) store(dst[j * rows + i], src[i * cols + j]);
       }
+      if (cast == nullptr) continue;
+      for (int64_t i = i0; i < i1; ++i) {
+        for (int64_t j = j0; j < j1; ++j) store(cast[i * cols + j], src[i * cols + j]);
+      }
     }
   }
 }
 
-// (rows, cols) fp32 -> contiguous (cols, rows) in `dtype`, tiled: ATen's copy of a
-// transposed view streams one side with a large stride.
-Tensor transposed_copy(const Tensor& weight, at::ScalarType dtype) {
+// (rows, cols) fp32 -> contiguous (cols, rows) in `dtype`, tiled (ATen's copy of a
+// transposed view streams one side with a large stride), and, with `also_cast`, the
+// untransposed weight in `dtype` too, from the same read (else an undefined tensor).
+std::tuple<Tensor, Tensor> transposed_copy(const Tensor& weight, at::ScalarType dtype,
+                                           bool also_cast) {
   TORCH_CHECK(weight.dim() == 2 && weight.scalar_type() == at::kFloat,
               "transposed_copy wants a 2-D float32 tensor");
+  TORCH_CHECK(dtype == at::kFloat || dtype == at::kBFloat16,
+              "transposed_copy casts to float32 or bfloat16");
   const Tensor src = weight.contiguous();
   const int64_t rows = src.size(0), cols = src.size(1);
   Tensor out = at::empty({cols, rows}, src.options().dtype(dtype));
+  Tensor cast = also_cast ? at::empty({rows, cols}, out.options()) : Tensor();
   const float* in = src.const_data_ptr<float>();
-  auto run = [&](auto* dst) {
+  auto run = [&](auto* dst, auto* cast_dst) {
     at::parallel_for(0, rows, 256, [&](int64_t begin, int64_t end) {
-      transpose_rows(in, dst, rows, cols, begin, end);
+      transpose_rows(in, dst, cast_dst, rows, cols, begin, end);
     });
   };
   if (dtype == at::kFloat) {
-    run(out.mutable_data_ptr<float>());
+    run(out.mutable_data_ptr<float>(), also_cast ? cast.mutable_data_ptr<float>() : nullptr);
   } else {
-    TORCH_CHECK(dtype == at::kBFloat16, "transposed_copy casts to float32 or bfloat16");
-    run(reinterpret_cast<uint16_t*>(out.data_ptr()));
+    run(reinterpret_cast<uint16_t*>(out.data_ptr()),
+        also_cast ? reinterpret_cast<uint16_t*>(cast.data_ptr()) : nullptr);
   }
-  return out;
+  return {out, cast};
 }
 
 }  // namespace
@@ -469,7 +480,9 @@ TORCH_LIBRARY(motionlab, m) {
       "Tensor gates, Tensor cand, Tensor gate_weight_t, Tensor candidate_weight_t, "
       "Tensor(a!) d_projected, Tensor(b!) d_gates_c, Tensor(c!) d_cand_c, bool state_grad) "
       "-> Tensor");
-  m.def("transposed_copy(Tensor weight, ScalarType dtype) -> Tensor");
+  m.def(
+      "transposed_copy(Tensor weight, ScalarType dtype, bool also_cast=False) "
+      "-> (Tensor, Tensor)");
 }
 
 TORCH_LIBRARY_IMPL(motionlab, CPU, m) {
