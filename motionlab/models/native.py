@@ -28,31 +28,44 @@ SOURCE = Path(__file__).with_name("csrc") / "tf_gru.cpp"
 ENV = "MOTIONLAB_NATIVE"
 
 
+# (name, flags): OpenMP splits each fused pass over the threads torch uses (ATen's
+# parallel_for runs serially in code compiled without it); the second build is for
+# compilers without OpenMP.
+_BUILDS = (
+    ("motionlab_tf_gru", ["-O3", "-fopenmp"], ["-fopenmp"]),
+    ("motionlab_tf_gru_serial", ["-O3"], []),
+)
+
+
 @functools.cache
 def ops() -> Any | None:
     """``torch.ops.motionlab`` once built and loaded, else None (Python fallback)."""
     if os.environ.get(ENV, "1").strip().lower() in ("0", "false", "no", "off"):
         return None
-    try:
-        from torch.utils.cpp_extension import load
+    from torch.utils.cpp_extension import load
 
-        load(
-            name="motionlab_tf_gru",
-            sources=[str(SOURCE)],
-            extra_cflags=["-O3", "-fopenmp-simd"],
-            is_python_module=False,
-            verbose=False,
-        )
-    except Exception as error:  # no compiler, no ninja, a read-only cache...
-        warnings.warn(
-            f"motionlab: could not build the C++ GRU step {SOURCE} ({type(error).__name__}: "
-            f"{error}); training runs the slower Python step with the same numbers. "
-            f"Install a C++ compiler and ninja, or set {ENV}=0 to silence this.",
-            RuntimeWarning,
-            stacklevel=2,
-        )
-        return None
-    return torch.ops.motionlab
+    errors = []
+    for name, cflags, ldflags in _BUILDS:
+        try:
+            load(
+                name=name,
+                sources=[str(SOURCE)],
+                extra_cflags=cflags,
+                extra_ldflags=ldflags,
+                is_python_module=False,
+                verbose=False,
+            )
+            return torch.ops.motionlab
+        except Exception as error:  # no compiler, no ninja, no OpenMP, a read-only cache...
+            errors.append(f"{type(error).__name__}: {error}")
+    warnings.warn(
+        f"motionlab: could not build the C++ GRU step {SOURCE} ({errors[-1]}); training "
+        f"runs the slower Python step with the same numbers. Install a C++ compiler and "
+        f"ninja, or set {ENV}=0 to silence this.",
+        RuntimeWarning,
+        stacklevel=2,
+    )
+    return None
 
 
 def supports(tensor: torch.Tensor, compute_dtype: torch.dtype) -> bool:
