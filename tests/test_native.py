@@ -214,6 +214,7 @@ def test_a_failed_build_warns_and_falls_back(monkeypatch) -> None:
 
     native.ops.cache_clear()
     monkeypatch.setattr(torch.utils.cpp_extension, "load", no_compiler)
+    monkeypatch.setattr(native, "_loaded", lambda: False)
     try:
         with pytest.warns(RuntimeWarning, match="tf_gru.cpp.*command not found.*MOTIONLAB_NATIVE"):
             assert native.ops() is None

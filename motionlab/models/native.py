@@ -42,6 +42,8 @@ def ops() -> Any | None:
     """``torch.ops.motionlab`` once built and loaded, else None (Python fallback)."""
     if os.environ.get(ENV, "1").strip().lower() in ("0", "false", "no", "off"):
         return None
+    if _loaded():  # registering the ops twice would abort the process
+        return torch.ops.motionlab
     from torch.utils.cpp_extension import load
 
     errors = []
@@ -66,6 +68,14 @@ def ops() -> Any | None:
         stacklevel=2,
     )
     return None
+
+
+def _loaded() -> bool:
+    try:
+        torch.ops.motionlab.tf_gru_forward  # noqa: B018 (raises when not registered)
+    except (AttributeError, RuntimeError):
+        return False
+    return True
 
 
 def supports(tensor: torch.Tensor, compute_dtype: torch.dtype) -> bool:
