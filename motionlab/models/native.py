@@ -32,8 +32,8 @@ ENV = "MOTIONLAB_NATIVE"
 # parallel_for runs serially in code compiled without it); the second build is for
 # compilers without OpenMP.
 _BUILDS = (
-    ("motionlab_tf_gru", ["-O3", "-fopenmp"], ["-fopenmp"]),
-    ("motionlab_tf_gru_serial", ["-O3"], []),
+    ("motionlab_tf_gru", ["-O3", "-fno-trapping-math", "-fopenmp"], ["-fopenmp"]),
+    ("motionlab_tf_gru_serial", ["-O3", "-fno-trapping-math"], []),
 )
 
 

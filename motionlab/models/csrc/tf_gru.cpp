@@ -111,7 +111,9 @@ Rows<T> rows_of(const Tensor& t, int64_t first_row) {
   return r;
 }
 
-constexpr int64_t kGrainRows = 128;  // 2K elements: below that a thread costs more than it saves
+// A second thread pays off from about 4K elements of a pass (batch 16: 256 rows); one
+// window's step (batch 1) stays on one thread.
+constexpr int64_t kGrainElements = 4096;
 
 // --- the fused passes; c_t is the products' storage type (float or bf16 bits) ------------
 
@@ -234,8 +236,9 @@ MOTIONLAB_CLONES void accumulate_pass(int64_t begin, int64_t end, int64_t batch,
 }
 
 template <typename F>
-void over_rows(int64_t rows, const F& pass) {
-  at::parallel_for(0, rows, kGrainRows, pass);
+void over_rows(int64_t rows, int64_t batch, const F& pass) {
+  at::parallel_for(0, rows, std::max<int64_t>(1, kGrainElements / std::max<int64_t>(batch, 1)),
+                   pass);
 }
 
 // --- one step, into the caller's tensors ---------------------------------------------------
@@ -251,14 +254,14 @@ void forward_step(const Tensor& proj, const Tensor& state, const Tensor& gate_we
                   const Tensor& new_state, const Tensor& next_state_c) {
   const int64_t h = state.size(0), batch = state.size(1);
   const Tensor gate_product = at::mm(gate_weight, state_c);
-  over_rows(h, [&](int64_t begin, int64_t end) {
+  over_rows(h, batch, [&](int64_t begin, int64_t end) {
     gates_pass<c_t>(begin, end, h, batch, rows_of<const c_t>(gate_product),
                     rows_of<const float>(proj), rows_of<const float>(state),
                     rows_of<float>(gates), rows_of<c_t>(reset_state_c));
   });
   const Tensor candidate_product = at::mm(candidate_weight, reset_state_c);
   const Rows<c_t> next = next_state_c.defined() ? rows_of<c_t>(next_state_c) : Rows<c_t>{};
-  over_rows(h, [&](int64_t begin, int64_t end) {
+  over_rows(h, batch, [&](int64_t begin, int64_t end) {
     candidate_pass<c_t>(begin, end, batch, rows_of<const c_t>(candidate_product),
                         rows_of<const float>(proj, 2 * h), rows_of<const float>(state),
                         rows_of<const float>(gates, h), rows_of<float>(cand),
@@ -274,7 +277,7 @@ Tensor backward_step(const Tensor& d_new, const Tensor& state, const Tensor& gat
                      const Tensor& d_gates_c, const Tensor& d_cand_c, bool state_grad) {
   const int64_t h = state.size(0), batch = state.size(1);
   Tensor d_state = at::empty({h, batch}, state.options());
-  over_rows(h, [&](int64_t begin, int64_t end) {
+  over_rows(h, batch, [&](int64_t begin, int64_t end) {
     output_grad_pass<c_t>(begin, end, h, batch, rows_of<const float>(d_new),
                           rows_of<const float>(state), rows_of<const float>(gates),
                           rows_of<const float>(cand), rows_of<float>(d_state),
@@ -282,7 +285,7 @@ Tensor backward_step(const Tensor& d_new, const Tensor& state, const Tensor& gat
                           rows_of<c_t>(d_cand_c));
   });
   const Tensor d_reset_state = at::mm(candidate_weight_t, d_cand_c);
-  over_rows(h, [&](int64_t begin, int64_t end) {
+  over_rows(h, batch, [&](int64_t begin, int64_t end) {
     reset_grad_pass<c_t>(begin, end, batch, rows_of<const c_t>(d_reset_state),
                          rows_of<const float>(state), rows_of<const float>(gates),
                          rows_of<float>(d_state), rows_of<float>(d_projected),
@@ -293,7 +296,7 @@ Tensor backward_step(const Tensor& d_new, const Tensor& state, const Tensor& gat
     d_state.addmm_(gate_weight_t, d_gates_c);
   } else {
     const Tensor product = at::mm(gate_weight_t, d_gates_c);
-    over_rows(h, [&](int64_t begin, int64_t end) {
+    over_rows(h, batch, [&](int64_t begin, int64_t end) {
       accumulate_pass<c_t>(begin, end, batch, rows_of<const c_t>(product),
                            rows_of<float>(d_state));
     });
