@@ -270,20 +270,18 @@ def main() -> None:
     model = Seq2SeqGRU(width, hidden).to(device).eval()
     one = window[:1, :SOURCE]
     with torch.no_grad():
-        forecast = time_step(lambda: model(one, TARGET), device, args.warmup, args.repeats)
-        step_only = time_step(lambda: model(one, 1), device, args.warmup, args.repeats)
-        encode = time_step(
-            lambda: model.encoder.run(
-                one[:, :-1], model.initial_states(1, one), model.encoder.products(SOURCE - 1)
-            ),
+        # interleaved, so the per-frame figure is a difference of like-for-like timings
+        t1, t10, t25 = interleaved(
+            [lambda n=n: model(one, n) for n in (1, TARGET, 25)],
             device,
             args.warmup,
-            args.repeats,
+            max(args.repeats, 21),
         )
+    per_frame = (t25 - t1) / 24
     print(
-        f"inference, one window: forecast {TARGET} frames {forecast * 1e3:.1f} ms "
-        f"(encoder {encode * 1e3:.1f} ms; each further decoder frame "
-        f"~{(forecast - step_only) / (TARGET - 1) * 1e3:.2f} ms)"
+        f"inference, one window: encode {SOURCE - 1} frames and forecast {TARGET}: "
+        f"{t10 * 1e3:.1f} ms; the decoder alone ~{per_frame * 1e3:.2f} ms per frame "
+        f"({TARGET * per_frame * 1e3:.1f} ms for {TARGET} frames)"
     )
 
 
