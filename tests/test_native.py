@@ -232,3 +232,10 @@ def test_one_window_inference_matches_the_python_step(ops, monkeypatch) -> None:
         monkeypatch.setattr(native, "ops", lambda: None)
         reference = model(observed, 10)
     torch.testing.assert_close(fast, reference, rtol=1e-5, atol=1e-6)
+
+
+def test_inconsistent_shapes_are_refused(ops) -> None:
+    projected, state, gw, cw = _step_inputs(32, 4, torch.float32)
+    slots = [torch.empty(32, 4) for _ in range(2)]
+    with pytest.raises(RuntimeError, match="inconsistent shapes"):
+        ops.tf_gru_forward(projected[:64], state, gw, cw, *slots)

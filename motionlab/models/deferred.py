@@ -1,5 +1,6 @@
-"""A recurrent weight over one sequence: products with the big matrix on the left, and
-its gradient accumulated over time in one product.
+"""A weight used once per step over one sequence (the recurrent kernels, the decoder's
+input projection and output layer): products with the big matrix on the left, and its
+gradient accumulated over time in one product.
 
 Two things make a batch-16 recurrent step slow on a CPU, and both are about the 8 MB
 weight rather than the 16 rows multiplying it:
@@ -11,7 +12,8 @@ weight rather than the 16 rows multiplying it:
   project's CPU: 63 -> 33 ms; bf16 26 -> 17 ms). The cell therefore works on
   feature-major (features x batch) tensors, see :mod:`motionlab.models.gru_step`.
   The backward's ``W.T @ g`` wants ``W.T`` contiguous: one transposed copy per sequence,
-  made at the first backward, where ``g @ W`` would cost more.
+  made at the first backward (training in bf16: together with the cast, in one read),
+  where ``g @ W`` would cost more.
 * Autograd gives a weight used at T steps T separate outer-product gradients, each the
   size of the weight, summed one by one: memory traffic, not arithmetic. Here each use
   writes its input, and its backward its output gradient, into slot t of a

@@ -32,7 +32,7 @@ using at::Tensor;
 #define MOTIONLAB_CLONES
 #endif
 // The batch loops' pointers never alias (each pass writes tensors it does not read):
-// vectorise them without runtime overlap checks (needs -fopenmp-simd, as native.py builds).
+// vectorise them without runtime overlap checks (needs -fopenmp or -fopenmp-simd).
 #define MOTIONLAB_SIMD _Pragma("omp simd")
 
 // Plain branch-free arithmetic (selects, no calls) so that each loop over the batch
@@ -312,6 +312,14 @@ void check_types(const Tensor& state, const Tensor& weight, const char* op) {
               ": the weights must be float32 or bfloat16");
 }
 
+// projected (3H, ...) and the (2H, H) and (H, H) weights (or their transposes) of an H state
+void check_shapes(int64_t h, const Tensor& projected, const Tensor& gate_weight,
+                  const Tensor& candidate_weight, const char* op) {
+  TORCH_CHECK(projected.size(0) == 3 * h && gate_weight.numel() == 2 * h * h &&
+                  candidate_weight.numel() == h * h,
+              op, ": inconsistent shapes for a state of ", h, " units");
+}
+
 template <typename F>
 auto by_weight_type(const Tensor& weight, const F& f) {
   if (weight.scalar_type() == at::kBFloat16) return f(uint16_t{});
@@ -331,6 +339,7 @@ std::tuple<Tensor, Tensor, Tensor> tf_gru_forward(const Tensor& projected, const
   check_types(state, gate_weight, "tf_gru_forward");
   const Tensor s = state.contiguous();
   const int64_t h = s.size(0), batch = s.size(1);
+  check_shapes(h, projected, gate_weight, candidate_weight, "tf_gru_forward");
   Tensor gates = at::empty({2 * h, batch}, s.options());
   Tensor cand = at::empty_like(s), new_state = at::empty_like(s);
   by_weight_type(gate_weight, [&](auto c) {
@@ -349,6 +358,7 @@ Tensor tf_gru_backward(const Tensor& d_new, const Tensor& state, const Tensor& g
                        const Tensor& candidate_weight_t, Tensor d_projected, Tensor d_gates_c,
                        Tensor d_cand_c, bool state_grad) {
   check_types(state, gate_weight_t, "tf_gru_backward");
+  check_shapes(state.size(0), d_projected, gate_weight_t, candidate_weight_t, "tf_gru_backward");
   return by_weight_type(gate_weight_t, [&](auto c) {
     return backward_step<decltype(c)>(with_rows(d_new), state, gates, cand, gate_weight_t,
                                       candidate_weight_t, d_projected, d_gates_c, d_cand_c,
@@ -369,6 +379,7 @@ std::tuple<Tensor, Tensor, Tensor> tf_gru_sequence_forward(const Tensor& project
                                                            Tensor reset_state_c) {
   check_types(state, gate_weight, "tf_gru_sequence_forward");
   const int64_t h = state.size(0), steps = projected.size(1), batch = state.size(1);
+  check_shapes(h, projected, gate_weight, candidate_weight, "tf_gru_sequence_forward");
   Tensor states = at::empty({steps + 1, h, batch}, state.options());
   Tensor gates = at::empty({steps, 2 * h, batch}, state.options());
   Tensor cand = at::empty({steps, h, batch}, state.options());
@@ -398,6 +409,7 @@ Tensor tf_gru_sequence_backward(const std::optional<Tensor>& d_outputs,
                                 bool state_grad) {
   check_types(states, gate_weight_t, "tf_gru_sequence_backward");
   const int64_t h = states.size(1), steps = gates.size(0), batch = states.size(2);
+  check_shapes(h, d_projected, gate_weight_t, candidate_weight_t, "tf_gru_sequence_backward");
   const bool has_outputs = d_outputs.has_value() && d_outputs->defined();
   Tensor carry = d_final.has_value() && d_final->defined()
                      ? d_final->contiguous()
