@@ -1,12 +1,15 @@
 """The GRU step's C++ twin (``csrc/tf_gru.cpp``), built on first use.
 
-At batch 16 a GRU step's arithmetic, outside its two products, is a few microseconds per
-operation, and the Python around each operation costs as much again: on the project's
-2-core CPU the interpreter, not the matrix products, was most of the bf16 training
-step. The C++ file makes the same ATen calls as :mod:`motionlab.models.gru_step`'s
-Python reference, in the same order, so the numbers are the same
-(``tests/test_native.py``); it adds a tiled transposed copy of the weights, which ATen
-does at a fraction of the memory bandwidth.
+At batch 16 the arithmetic of a GRU step outside its two products is small, but done as
+separate ATen operations it is a dozen passes over (1024, 16) tensors whose inputs the
+products have just pushed out of the cache, each with the interpreter around it: on the
+project's 2-core CPU that, not the matrix products, was most of the bf16 training step.
+The C++ file keeps the products as ATen calls and does everything between two products
+in one vectorised pass, split over the threads, and runs the encoder's steps in one call.
+It computes what :mod:`motionlab.models.gru_step`'s Python reference computes, to float
+rounding (its sigmoid and tanh are its own polynomials; ``tests/test_native.py``), and
+adds a tiled transposed copy of the weights, which ATen does at a fraction of the memory
+bandwidth.
 
 Built with PyTorch's own JIT extension builder (about 10 s, once: cached in
 ``TORCH_EXTENSIONS_DIR``, by default ``~/.cache/torch_extensions``, and rebuilt when the
