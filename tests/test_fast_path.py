@@ -114,3 +114,41 @@ def test_torch_compile_keeps_every_gradient() -> None:
     assert all(g is not None for g in traced.values()), [n for n, g in traced.items() if g is None]
     for name, grad in eager.items():
         assert torch.allclose(traced[name], grad, rtol=1e-5, atol=1e-7), name
+
+
+def test_a_second_backward_counts_only_what_it_reaches() -> None:
+    """retain_graph: uses the first backward reached and the second does not must not
+    keep their first gradients in the deferred weight gradients."""
+    from motionlab.models.seq2seq import StackedGRU
+
+    torch.manual_seed(0)
+    stack = StackedGRU(5, 12, 1, "tensorflow").double()
+    xs = torch.randn(4, 3, 5, dtype=torch.float64)
+    products = stack.products(4)
+    states = [torch.zeros(3, 12, dtype=torch.float64)]
+    outputs = []
+    for x in xs:
+        states = stack(x, states, products)
+        outputs.append(states[0])
+    outputs[3].sum().backward(retain_graph=True)
+    stack.zero_grad()
+    outputs[0].sum().backward()
+    second = {n: p.grad.clone() for n, p in stack.named_parameters()}
+    # the first step on its own
+    stack.zero_grad()
+    alone = stack(xs[0], [torch.zeros(3, 12, dtype=torch.float64)], stack.products(1))
+    alone[0].sum().backward()
+    for name, p in stack.named_parameters():
+        assert torch.allclose(second[name], p.grad, rtol=1e-10, atol=1e-12), name
+
+
+def test_the_decoder_input_projection_stays_fp32_under_autocast() -> None:
+    from motionlab.models.deferred import DeferredWeight, deferred_linear
+
+    weight, bias = torch.randn(30, 7, requires_grad=True), torch.randn(30, requires_grad=True)
+    x = torch.randn(7, 4)
+    with torch.autocast("cpu", dtype=torch.bfloat16):
+        kept = deferred_linear(x, DeferredWeight(weight, 1, autocast=False), bias)
+        cast = deferred_linear(x, DeferredWeight(weight, 1), bias)
+    assert kept.dtype == torch.float32 and cast.dtype == torch.bfloat16
+    torch.testing.assert_close(kept, torch.addmm(bias[:, None], weight, x))

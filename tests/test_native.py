@@ -234,8 +234,37 @@ def test_one_window_inference_matches_the_python_step(ops, monkeypatch) -> None:
     torch.testing.assert_close(fast, reference, rtol=1e-5, atol=1e-6)
 
 
-def test_inconsistent_shapes_are_refused(ops) -> None:
-    projected, state, gw, cw = _step_inputs(32, 4, torch.float32)
-    slots = [torch.empty(32, 4) for _ in range(2)]
-    with pytest.raises(RuntimeError, match="inconsistent shapes"):
-        ops.tf_gru_forward(projected[:64], state, gw, cw, *slots)
+def test_bad_arguments_are_refused_before_anything_is_written(ops) -> None:
+    h, batch = 8, 4
+    projected, state, gw, cw = _step_inputs(h, batch, torch.float32)
+    state_c = torch.empty(h, batch)
+    canary = torch.zeros(2 * h, batch, dtype=torch.bfloat16)
+    with pytest.raises(RuntimeError, match="reset_state_c must be Float"):
+        ops.tf_gru_forward(projected, state, gw, cw, state_c, canary[:h])  # wrong dtype
+    wide = torch.zeros(h, 2 * batch)
+    with pytest.raises(RuntimeError, match=r"reset_state_c must be .* shape \[8, 4\]"):
+        ops.tf_gru_forward(projected, state, gw, cw, state_c, wide[:, :2])  # wrong batch
+    with pytest.raises(RuntimeError, match="gate_weight must be"):
+        ops.tf_gru_forward(projected, state, gw.reshape(h, 2 * h), cw, state_c, wide[:, :batch])
+    with pytest.raises(RuntimeError, match="projected must be Float"):
+        ops.tf_gru_forward(projected.bfloat16(), state, gw, cw, state_c, wide[:, :batch])
+    assert not canary.any() and not wide.any()
+
+
+def test_one_observed_frame_means_no_encoder_steps(ops, monkeypatch) -> None:
+    torch.manual_seed(0)
+    model = Seq2SeqGRU(6, 16)
+    observed = torch.randn(3, 1, 6)
+    fast_loss, fast = _loss_and_grads_of(model, observed)
+    monkeypatch.setattr(native, "ops", lambda: None)
+    python_loss, python = _loss_and_grads_of(model, observed)
+    torch.testing.assert_close(fast_loss, python_loss)
+    for a, b in zip(fast, python, strict=True):
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-7)
+
+
+def _loss_and_grads_of(model: Seq2SeqGRU, observed: torch.Tensor):
+    model.zero_grad()
+    loss = model(observed, 4).square().mean()
+    loss.backward()
+    return loss.detach(), [p.grad.clone() for p in model.parameters()]

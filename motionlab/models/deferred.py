@@ -72,6 +72,8 @@ class _Record:
         n = self.used
         grads = self.grads[:, :n].reshape(self.shape[0], -1)
         inputs = self.inputs[:, :n].reshape(self.shape[1], -1)
+        # a second backward (retain_graph) must not count slots only the first one reached
+        self.written.clear()
         return grads @ inputs.T
 
 
@@ -174,7 +176,7 @@ class _DeferredLinear(Function):
         use, slot = weight.input_slots(1, x)
         slot = slot[:, 0].copy_(x)
         ctx.weight, ctx.use, ctx.x_dtype = weight, use, x.dtype
-        return torch.addmm(bias.to(weight.dtype)[:, None], weight.weight, slot)
+        return _product(weight, slot, bias)
 
     @staticmethod
     def backward(ctx, d_y: torch.Tensor):  # type: ignore[override]
@@ -192,4 +194,11 @@ def deferred_linear(x: torch.Tensor, weight: DeferredWeight, bias: torch.Tensor)
     instead of one full-size outer product per step."""
     if torch.is_grad_enabled() and (weight.requires_grad or x.requires_grad or bias.requires_grad):
         return _DeferredLinear.apply(x, weight.handle, bias, weight)
-    return torch.addmm(bias.to(weight.dtype)[:, None], weight.weight, x.to(weight.dtype))
+    return _product(weight, x.to(weight.dtype), bias)
+
+
+def _product(weight: DeferredWeight, x: torch.Tensor, bias: torch.Tensor) -> torch.Tensor:
+    # in the weight's compute dtype, which already is autocast's where it should be: left
+    # to autocast, a weight kept fp32 on purpose would run in bf16 all the same
+    with torch.autocast(x.device.type, enabled=False):
+        return torch.addmm(bias.to(weight.dtype)[:, None], weight.weight, x)

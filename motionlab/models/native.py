@@ -13,8 +13,8 @@ bandwidth.
 
 Built with PyTorch's own JIT extension builder (about 10 s, once: cached in
 ``TORCH_EXTENSIONS_DIR``, by default ``~/.cache/torch_extensions``, and rebuilt when the
-source changes). Without a C++ compiler, or with ``MOTIONLAB_NATIVE=0``, the Python
-reference runs instead, with a warning saying why.
+source changes). Without a C++ compiler the Python reference runs instead, with a
+warning saying why; ``MOTIONLAB_NATIVE=0`` chooses it silently.
 """
 
 from __future__ import annotations
@@ -31,13 +31,25 @@ SOURCE = Path(__file__).with_name("csrc") / "tf_gru.cpp"
 ENV = "MOTIONLAB_NATIVE"
 
 
-# (name, flags): OpenMP splits each fused pass over the threads torch uses (ATen's
-# parallel_for runs serially in code compiled without it); the second build is for
-# compilers without OpenMP.
-_BUILDS = (
-    ("motionlab_tf_gru", ["-O3", "-fno-trapping-math", "-fopenmp"], ["-fopenmp"]),
-    ("motionlab_tf_gru_serial", ["-O3", "-fno-trapping-math"], []),
-)
+def _openmp_link_flags() -> list[str]:
+    """Link the OpenMP runtime torch itself loaded (its wheel may ship one under a hashed
+    name): two runtimes in one process would each keep their own spinning threads."""
+    root = Path(torch.__file__).parent
+    for folder in (root / "lib", root.parent / "torch.libs"):
+        for runtime in sorted(folder.glob("libgomp*.so*")):
+            return [str(runtime), "-pthread"]
+    return ["-fopenmp"]
+
+
+# (name, compile flags, link flags): OpenMP splits each fused pass over the threads torch
+# uses (ATen's parallel_for runs serially in code compiled without it); the second build
+# is for compilers without OpenMP.
+def _builds() -> list[tuple[str, list[str], list[str]]]:
+    common = ["-O3", "-fno-trapping-math"]
+    return [
+        ("motionlab_tf_gru", [*common, "-fopenmp"], _openmp_link_flags()),
+        ("motionlab_tf_gru_serial", common, []),
+    ]
 
 
 @functools.cache
@@ -50,7 +62,7 @@ def ops() -> Any | None:
     from torch.utils.cpp_extension import load
 
     errors = []
-    for name, cflags, ldflags in _BUILDS:
+    for name, cflags, ldflags in _builds():
         try:
             load(
                 name=name,
@@ -64,7 +76,7 @@ def ops() -> Any | None:
         except Exception as error:  # no compiler, no ninja, no OpenMP, a read-only cache...
             errors.append(f"{type(error).__name__}: {error}")
     warnings.warn(
-        f"motionlab: could not build the C++ GRU step {SOURCE} ({errors[-1]}); training "
+        f"motionlab: could not build the C++ GRU step {SOURCE} ({'; '.join(errors)}); training "
         f"runs the slower Python step with the same numbers. Install a C++ compiler and "
         f"ninja, or set {ENV}=0 to silence this.",
         RuntimeWarning,

@@ -10,9 +10,9 @@
 #include <torch/library.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <tuple>
 #include <type_traits>
@@ -26,17 +26,27 @@ using at::Tensor;
 // Several instruction-set versions of each fused pass, chosen when the library loads:
 // the build stays portable however the machine that compiled it differs from the one
 // running it.
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#if defined(__GNUC__) && __GNUC__ >= 12 && !defined(__clang__) && defined(__x86_64__) && \
+    defined(__GLIBC__)
 #define MOTIONLAB_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define MOTIONLAB_CLONES
 #endif
-// The batch loops' pointers never alias (each pass writes tensors it does not read):
-// vectorise them without runtime overlap checks (needs -fopenmp or -fopenmp-simd).
+// The batch loops' pointers never alias (each pass writes tensors it does not read, or
+// updates one in place element by element): vectorise them without runtime overlap
+// checks (needs -fopenmp or -fopenmp-simd).
 #define MOTIONLAB_SIMD _Pragma("omp simd")
 
 // Plain branch-free arithmetic (selects, no calls) so that each loop over the batch
 // below becomes vector instructions.
+template <typename To, typename From>
+inline To bits_as(From from) {  // std::bit_cast, which needs C++20
+  static_assert(sizeof(To) == sizeof(From));
+  To to;
+  std::memcpy(&to, &from, sizeof to);
+  return to;
+}
+
 inline float clamp(float x, float lo, float hi) {
   x = x < lo ? lo : x;
   return x > hi ? hi : x;
@@ -56,7 +66,7 @@ inline float exp_approx(float x) {
   p = p * r + 5.0000001201e-1f;
   const float e = p * r * r + r + 1.0f;
   const int32_t bits = (static_cast<int32_t>(n) + 127) << 23;
-  return e * std::bit_cast<float>(bits);
+  return e * bits_as<float>(bits);
 }
 
 inline float sigmoid_approx(float x) { return 1.0f / (1.0f + exp_approx(-x)); }
@@ -77,10 +87,10 @@ inline float tanh_approx(float x) {
 
 // Storage types: float, or bfloat16 as its bits (round to nearest even, as ATen casts).
 inline float load(float v) { return v; }
-inline float load(uint16_t v) { return std::bit_cast<float>(static_cast<uint32_t>(v) << 16); }
+inline float load(uint16_t v) { return bits_as<float>(static_cast<uint32_t>(v) << 16); }
 inline void store(float& out, float v) { out = v; }
 inline void store(uint16_t& out, float v) {
-  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  const uint32_t bits = bits_as<uint32_t>(v);
   const uint32_t rounded = (bits + 0x7FFFu + ((bits >> 16) & 1u)) >> 16;
   const uint32_t nan = 0u - static_cast<uint32_t>((bits & 0x7FFFFFFFu) > 0x7F800000u);
   out = static_cast<uint16_t>((rounded & ~nan) | (0x7FC0u & nan));
@@ -306,18 +316,25 @@ Tensor backward_step(const Tensor& d_new, const Tensor& state, const Tensor& gat
 
 Tensor with_rows(const Tensor& t) { return has_unit_stride_rows(t) ? t : t.contiguous(); }
 
-void check_types(const Tensor& state, const Tensor& weight, const char* op) {
+// The ops are public (torch.ops.motionlab), and their passes write through raw pointers:
+// every tensor's dtype, sizes and row layout are checked before anything is written.
+// `rows`: the passes index it by row, so its last dimension must be contiguous (tensors
+// only read by ATen calls may have any strides).
+void expect(const Tensor& t, at::ScalarType dtype, at::IntArrayRef sizes, const char* name,
+            const char* op, bool rows = true) {
+  TORCH_CHECK(t.defined(), op, ": ", name, " is undefined");
+  TORCH_CHECK(t.scalar_type() == dtype && t.sizes() == sizes, op, ": ", name, " must be ",
+              dtype, " of shape ", sizes, ", got ", t.scalar_type(), " of shape ", t.sizes());
+  TORCH_CHECK(!rows || t.dim() == 0 || t.size(-1) == 1 || t.stride(-1) == 1, op, ": ", name,
+              " must have contiguous rows");
+}
+
+// The products' storage type: the weights' (float32 or bfloat16); the state is float32.
+at::ScalarType product_type(const Tensor& state, const Tensor& weight, const char* op) {
   TORCH_CHECK(state.scalar_type() == at::kFloat, op, ": the state must be float32");
   TORCH_CHECK(weight.scalar_type() == at::kFloat || weight.scalar_type() == at::kBFloat16, op,
               ": the weights must be float32 or bfloat16");
-}
-
-// projected (3H, ...) and the (2H, H) and (H, H) weights (or their transposes) of an H state
-void check_shapes(int64_t h, const Tensor& projected, const Tensor& gate_weight,
-                  const Tensor& candidate_weight, const char* op) {
-  TORCH_CHECK(projected.size(0) == 3 * h && gate_weight.numel() == 2 * h * h &&
-                  candidate_weight.numel() == h * h,
-              op, ": inconsistent shapes for a state of ", h, " units");
+  return weight.scalar_type();
 }
 
 template <typename F>
@@ -336,10 +353,16 @@ std::tuple<Tensor, Tensor, Tensor> tf_gru_forward(const Tensor& projected, const
                                                   const Tensor& gate_weight,
                                                   const Tensor& candidate_weight,
                                                   Tensor state_c, Tensor reset_state_c) {
-  check_types(state, gate_weight, "tf_gru_forward");
+  const char* op = "tf_gru_forward";
+  const auto c = product_type(state, gate_weight, op);
+  TORCH_CHECK(state.dim() == 2, op, ": the state must be (H, B)");
   const Tensor s = state.contiguous();
   const int64_t h = s.size(0), batch = s.size(1);
-  check_shapes(h, projected, gate_weight, candidate_weight, "tf_gru_forward");
+  expect(projected, at::kFloat, {3 * h, batch}, "projected", op, false);
+  expect(gate_weight, c, {2 * h, h}, "gate_weight", op, false);
+  expect(candidate_weight, c, {h, h}, "candidate_weight", op, false);
+  expect(state_c, c, {h, batch}, "state_c", op);
+  expect(reset_state_c, c, {h, batch}, "reset_state_c", op);
   Tensor gates = at::empty({2 * h, batch}, s.options());
   Tensor cand = at::empty_like(s), new_state = at::empty_like(s);
   by_weight_type(gate_weight, [&](auto c) {
@@ -357,8 +380,19 @@ Tensor tf_gru_backward(const Tensor& d_new, const Tensor& state, const Tensor& g
                        const Tensor& cand, const Tensor& gate_weight_t,
                        const Tensor& candidate_weight_t, Tensor d_projected, Tensor d_gates_c,
                        Tensor d_cand_c, bool state_grad) {
-  check_types(state, gate_weight_t, "tf_gru_backward");
-  check_shapes(state.size(0), d_projected, gate_weight_t, candidate_weight_t, "tf_gru_backward");
+  const char* op = "tf_gru_backward";
+  const auto c = product_type(state, gate_weight_t, op);
+  TORCH_CHECK(state.dim() == 2, op, ": the state must be (H, B)");
+  const int64_t h = state.size(0), batch = state.size(1);
+  expect(state, at::kFloat, {h, batch}, "state", op);
+  expect(d_new, at::kFloat, {h, batch}, "d_new", op, false);
+  expect(gates, at::kFloat, {2 * h, batch}, "gates", op);
+  expect(cand, at::kFloat, {h, batch}, "cand", op);
+  expect(gate_weight_t, c, {h, 2 * h}, "gate_weight_t", op, false);
+  expect(candidate_weight_t, c, {h, h}, "candidate_weight_t", op, false);
+  expect(d_projected, at::kFloat, {3 * h, batch}, "d_projected", op);
+  expect(d_gates_c, c, {2 * h, batch}, "d_gates_c", op);
+  expect(d_cand_c, c, {h, batch}, "d_cand_c", op);
   return by_weight_type(gate_weight_t, [&](auto c) {
     return backward_step<decltype(c)>(with_rows(d_new), state, gates, cand, gate_weight_t,
                                       candidate_weight_t, d_projected, d_gates_c, d_cand_c,
@@ -377,14 +411,21 @@ std::tuple<Tensor, Tensor, Tensor> tf_gru_sequence_forward(const Tensor& project
                                                            const Tensor& candidate_weight,
                                                            Tensor state_c,
                                                            Tensor reset_state_c) {
-  check_types(state, gate_weight, "tf_gru_sequence_forward");
+  const char* op = "tf_gru_sequence_forward";
+  const auto c = product_type(state, gate_weight, op);
+  TORCH_CHECK(state.dim() == 2 && projected.dim() == 3, op,
+              ": the state must be (H, B) and projected (3H, T, B)");
   const int64_t h = state.size(0), steps = projected.size(1), batch = state.size(1);
-  check_shapes(h, projected, gate_weight, candidate_weight, "tf_gru_sequence_forward");
+  expect(projected, at::kFloat, {3 * h, steps, batch}, "projected", op, false);
+  expect(gate_weight, c, {2 * h, h}, "gate_weight", op, false);
+  expect(candidate_weight, c, {h, h}, "candidate_weight", op, false);
+  expect(state_c, c, {h, steps, batch}, "state_c", op);
+  expect(reset_state_c, c, {h, steps, batch}, "reset_state_c", op);
   Tensor states = at::empty({steps + 1, h, batch}, state.options());
   Tensor gates = at::empty({steps, 2 * h, batch}, state.options());
   Tensor cand = at::empty({steps, h, batch}, state.options());
   states[0].copy_(state);
-  state_c.select(1, 0).copy_(state);
+  if (steps > 0) state_c.select(1, 0).copy_(state);
   by_weight_type(gate_weight, [&](auto c) {
     for (int64_t t = 0; t < steps; ++t) {
       const Tensor next_state_c = t + 1 < steps ? state_c.select(1, t + 1) : Tensor();
@@ -407,9 +448,25 @@ Tensor tf_gru_sequence_backward(const std::optional<Tensor>& d_outputs,
                                 const Tensor& gate_weight_t, const Tensor& candidate_weight_t,
                                 Tensor d_projected, Tensor d_gates_c, Tensor d_cand_c,
                                 bool state_grad) {
-  check_types(states, gate_weight_t, "tf_gru_sequence_backward");
+  const char* op = "tf_gru_sequence_backward";
+  const auto c = product_type(states, gate_weight_t, op);
+  TORCH_CHECK(states.dim() == 3 && gates.dim() == 3, op,
+              ": states must be (T + 1, H, B) and gates (T, 2H, B)");
   const int64_t h = states.size(1), steps = gates.size(0), batch = states.size(2);
-  check_shapes(h, d_projected, gate_weight_t, candidate_weight_t, "tf_gru_sequence_backward");
+  expect(states, at::kFloat, {steps + 1, h, batch}, "states", op);
+  expect(gates, at::kFloat, {steps, 2 * h, batch}, "gates", op);
+  expect(cand, at::kFloat, {steps, h, batch}, "cand", op);
+  if (d_outputs.has_value() && d_outputs->defined()) {
+    expect(*d_outputs, at::kFloat, {steps, h, batch}, "d_outputs", op, false);
+  }
+  if (d_final.has_value() && d_final->defined()) {
+    expect(*d_final, at::kFloat, {h, batch}, "d_final", op, false);
+  }
+  expect(gate_weight_t, c, {h, 2 * h}, "gate_weight_t", op, false);
+  expect(candidate_weight_t, c, {h, h}, "candidate_weight_t", op, false);
+  expect(d_projected, at::kFloat, {3 * h, steps, batch}, "d_projected", op);
+  expect(d_gates_c, c, {2 * h, steps, batch}, "d_gates_c", op);
+  expect(d_cand_c, c, {h, steps, batch}, "d_cand_c", op);
   const bool has_outputs = d_outputs.has_value() && d_outputs->defined();
   Tensor carry = d_final.has_value() && d_final->defined()
                      ? d_final->contiguous()
