@@ -176,7 +176,10 @@ class _DeferredLinear(Function):
         use, slot = weight.input_slots(1, x)
         slot = slot[:, 0].copy_(x)
         ctx.weight, ctx.use, ctx.x_dtype = weight, use, x.dtype
-        return _product(weight, slot, bias)
+        # in the weight's compute dtype, which already is autocast's where it should be:
+        # left to autocast, a weight kept fp32 on purpose would run in bf16 all the same
+        with torch.autocast(x.device.type, enabled=False):
+            return torch.addmm(bias.to(weight.dtype)[:, None], weight.weight, slot)
 
     @staticmethod
     def backward(ctx, d_y: torch.Tensor):  # type: ignore[override]
@@ -192,13 +195,5 @@ def deferred_linear(x: torch.Tensor, weight: DeferredWeight, bias: torch.Tensor)
     """``W @ x + b`` for feature-major (in, B) ``x``, in the weight's compute precision:
     a layer applied once per decoder step, its weight gradient one product per sequence
     instead of one full-size outer product per step."""
-    if torch.is_grad_enabled() and (weight.requires_grad or x.requires_grad or bias.requires_grad):
-        return _DeferredLinear.apply(x, weight.handle, bias, weight)
-    return _product(weight, x.to(weight.dtype), bias)
-
-
-def _product(weight: DeferredWeight, x: torch.Tensor, bias: torch.Tensor) -> torch.Tensor:
-    # in the weight's compute dtype, which already is autocast's where it should be: left
-    # to autocast, a weight kept fp32 on purpose would run in bf16 all the same
-    with torch.autocast(x.device.type, enabled=False):
-        return torch.addmm(bias.to(weight.dtype)[:, None], weight.weight, x)
+    # without gradients the node's forward runs alone (the weight hands out a scratch slot)
+    return _DeferredLinear.apply(x, weight.handle, bias, weight)

@@ -258,12 +258,6 @@ class _TFGRUSequence(Function):
         return d_projected, d_state, None, None, None, None
 
 
-def _needs_graph(*tensors: torch.Tensor, weights: tuple[DeferredWeight, ...]) -> bool:
-    return torch.is_grad_enabled() and (
-        any(w.requires_grad for w in weights) or any(t.requires_grad for t in tensors)
-    )
-
-
 # torch.compile must not trace into these: the weights' gradients are gathered by side
 # effects (the slots of DeferredWeight) that a traced graph would drop, silently leaving
 # the state kernels without gradients. Compiled models run them eagerly and everything
@@ -278,17 +272,10 @@ def tf_gru_step(
     update; candidate], feature-major; the state products use ``gate`` (2H x H) and
     ``candidate`` (H x H), (out, in); ``state`` and the result are (B, H).
     """
+    # without gradients (inference) the node's forward runs alone and records nothing:
+    # the weights then hand out scratch slots
     projected = projected.to(state.dtype)
-    if _needs_graph(projected, state, weights=(gate, candidate)):
-        return _TFGRUStep.apply(projected, state, gate.handle, candidate.handle, gate, candidate)
-    state = state.T.contiguous()
-    step_forward, *_ = _implementation(state, gate)
-    _, state_c = gate.input_slots(1, state)
-    _, reset_state_c = candidate.input_slots(1, state)
-    new_state, *_ = step_forward(
-        projected, state, gate.weight, candidate.weight, state_c[:, 0], reset_state_c[:, 0]
-    )
-    return new_state.T
+    return _TFGRUStep.apply(projected, state, gate.handle, candidate.handle, gate, candidate)
 
 
 @torch.compiler.disable
@@ -298,15 +285,4 @@ def tf_gru_sequence(
     """:func:`tf_gru_step` over a whole sequence: ``projected`` (3H, T, B) -> every new
     state, time-major (T, H, B), and the last one as (B, H)."""
     projected = projected.to(state.dtype)
-    if _needs_graph(projected, state, weights=(gate, candidate)):
-        return _TFGRUSequence.apply(
-            projected, state, gate.handle, candidate.handle, gate, candidate
-        )
-    state = state.T.contiguous()
-    *_, run_forward, _ = _implementation(state, gate)
-    _, state_c = gate.input_slots(projected.shape[1], state)
-    _, reset_state_c = candidate.input_slots(projected.shape[1], state)
-    states, *_ = run_forward(
-        projected, state, gate.weight, candidate.weight, state_c, reset_state_c
-    )
-    return states[1:], states[-1].T
+    return _TFGRUSequence.apply(projected, state, gate.handle, candidate.handle, gate, candidate)
