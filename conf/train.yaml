@@ -27,3 +27,4 @@ batch_size: 16        # the paper's
 eval_horizon_ms: 1000 # in-training and final evaluation forecast 1 s (80..1000 ms reported)
 num_workers: 0        # window sampling is cheap next to the GRU; workers rarely help
 ckpt_path: null       # a checkpoint to resume from exactly (step, learning rate, optimiser)
+record: null          # a folder that also keeps this job's results under its job name (results/)

@@ -15,6 +15,9 @@ checkpoints (one per evaluation, plus last.ckpt), and results.json of the final 
 
 from __future__ import annotations
 
+import json
+from datetime import datetime, timezone
+from pathlib import Path
 from typing import Any
 
 import hydra
@@ -27,7 +30,9 @@ from motionlab.config import actions_of, data_arguments, data_from_config, frien
 from motionlab.datamodule import MotionDataModule
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
+from motionlab.jobs import job_name
 from motionlab.lit import MotionForecaster
+from motionlab.provenance import git_commit, provenance
 
 
 def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
@@ -57,13 +62,23 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     """Fit, then evaluate the final weights; returns the results (also written to disk).
 
     Models with nothing to learn (the baselines) are evaluated straight away, so a sweep
-    over every row of a table needs no special case.
+    over every row of a table needs no special case. A run folder that already holds
+    results (a sweep run again into the same ``hydra.sweep.dir``) is not run again; one
+    that holds ``checkpoints/last.ckpt`` continues from it exactly.
     """
+    started, code = datetime.now(timezone.utc), git_commit()
+    run_dir = Path(str(cfg.paths.run_dir))
+    finished = run_dir / "results.json"
+    if finished.exists():
+        print(f"{finished} exists: this job has finished, nothing to do")
+        return json.loads(finished.read_text())
     L.seed_everything(int(cfg.seed), workers=True)
     if not getattr(get_class(cfg.model._target_), "trainable", True):
+        model = instantiate(cfg.model)
         results = evaluate_model(
-            instantiate(cfg.model), data_from_config(cfg.data), horizon_ms=int(cfg.eval_horizon_ms)
+            model, data_from_config(cfg.data), horizon_ms=int(cfg.eval_horizon_ms)
         )
+        results["provenance"] = provenance("cpu", None, started, code)
         return _describe(results, cfg, step=0, checkpoint=None)
     datamodule, module = build(cfg)
     callbacks = [instantiate(c) for c in cfg.callbacks.values()]
@@ -74,9 +89,16 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         plugins=[AtomicCheckpointIO()],
     )
     ckpt_path = to_absolute_path(str(cfg.ckpt_path)) if cfg.ckpt_path else None
+    interrupted = run_dir / "checkpoints" / "last.ckpt"
+    if ckpt_path is None and interrupted.exists():
+        print(f"resuming from {interrupted}")
+        ckpt_path = str(interrupted)
     trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path)
     results = evaluate_model(
         module.model.to(module.device), datamodule.load(), horizon_ms=int(cfg.eval_horizon_ms)
+    )
+    results["provenance"] = provenance(
+        module.device, str(trainer.precision), started, code, resumed_from=ckpt_path
     )
     return _describe(results, cfg, step=trainer.global_step, checkpoint="final")
 
@@ -105,11 +127,33 @@ def _run_name(cfg: DictConfig) -> str:
     return "_".join(parts)
 
 
+def record_folder(cfg: DictConfig) -> Path | None:
+    """Where ``record=DIR`` keeps this job's results: ``DIR/<job name>``, the name a table
+    sweep gives the job's folder (``residual_sa/walking/seed0``)."""
+    if not cfg.get("record"):
+        return None
+    from hydra.core.hydra_config import HydraConfig
+
+    hydra_cfg = HydraConfig.get()
+    if hydra_cfg.mode.name == "MULTIRUN" and not hydra_cfg.sweep.subdir[:1].isdigit():
+        name = hydra_cfg.sweep.subdir
+    else:
+        experiment = hydra_cfg.runtime.choices.get("experiment") or "run"
+        trained_on = actions_of(cfg.data)
+        name = job_name(
+            experiment, trained_on if isinstance(trained_on, str) else None, int(cfg.seed)
+        )
+    return Path(to_absolute_path(str(cfg.record))) / name
+
+
 @hydra.main(version_base="1.3", config_path="../conf", config_name="train")
 @friendly_errors
 def main(cfg: DictConfig) -> None:
     results = train(cfg)
     print_and_write(results, cfg.paths.run_dir)
+    record = record_folder(cfg)
+    if record is not None:
+        print_and_write(results, record, quiet=True)
 
 
 if __name__ == "__main__":

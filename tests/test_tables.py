@@ -82,8 +82,13 @@ def test_seeds_multiply_trained_rows_only() -> None:
     sweeper = compose_train("+table=table1", hydra=True).hydra.sweeper
     jobs = table_jobs(sweeper.rows, 3, list(sweeper.unseeded), None)
     assert len(jobs) == 3 + 3 * (3 * 4 + 3)
-    assert ["experiment=zero_velocity"] in jobs
-    assert ["experiment=residual_sa", "data.action=eating", "seed=2"] in jobs
+    assert ["experiment=zero_velocity", "hydra.sweep.subdir='zero_velocity'"] in jobs
+    assert [
+        "experiment=residual_sa",
+        "data.action=eating",
+        "seed=2",
+        "hydra.sweep.subdir='residual_sa/eating/seed2'",
+    ] in jobs
     walking = table_jobs(sweeper.rows, 1, list(sweeper.unseeded), ["walking"])
     assert len(walking) == 3 + 3 + 3
 
@@ -178,6 +183,11 @@ def test_a_table_sweep_runs_and_reports(tmp_path: Path) -> None:
     assert len(found) == 2
     rows = {json.loads(f.read_text())["row"] for f in found}
     assert rows == {"Residual (SA)", "Residual sup. (MA)"}
-    [sweep_dir] = {f.parent.parent for f in found}
+    [sweep_dir] = {f.parent for f in tmp_path.rglob("multirun.yaml")}
+    # job folders named after the table's cells
+    assert {str(f.parent.relative_to(sweep_dir)) for f in found} == {
+        "residual_sa/walking/seed0",
+        "residual_sup_ma/seed0",
+    }
     write_report(sweep_dir)
     assert (sweep_dir / "report.md").read_text().count("Residual (SA)") >= 1

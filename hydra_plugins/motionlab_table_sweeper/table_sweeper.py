@@ -6,13 +6,19 @@ then behaves exactly like the basic sweeper (same launchers, same sweep folders,
 command-line sweep such as ``optim.lr=0.005,0.05`` multiplies the table's jobs).
 """
 
+import logging
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.config_store import ConfigStore
 from hydra.core.override_parser.types import Override
 from hydra.errors import HydraException
+
+from motionlab.jobs import job_name, safe_part
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -38,7 +44,9 @@ ConfigStore.instance().store(group="hydra/sweeper", name="table", node=TableSwee
 def table_jobs(
     rows: dict[str, Any], seeds: int, unseeded: list[str], only_actions: list[str] | None
 ) -> list[list[str]]:
-    """The override list of every job of the table, rows in the order given."""
+    """The override list of every job of the table, rows in the order given; each job's
+    folder is named after its cell (``residual_sa/walking/seed0``), see
+    :func:`motionlab.jobs.job_name`."""
     if seeds < 1:
         raise HydraException(f"hydra.sweeper.seeds must be at least 1, got {seeds}")
     jobs = []
@@ -55,7 +63,8 @@ def table_jobs(
                     job.append(f"data.action={action}")
                 if row not in unseeded:
                     job.append(f"seed={seed}")
-                jobs.append(job)
+                name = job_name(row, action, None if row in unseeded else seed)
+                jobs.append([*job, _subdir_override(name)])
     return jobs
 
 
@@ -84,8 +93,58 @@ class TableSweeper(BasicSweeper):
     ) -> list[list[list[str]]]:
         """Table jobs x the command line's own product, in batches."""
         [others] = BasicSweeper.split_arguments(overrides, None)
-        combined = [job + rest for job in self.jobs for rest in others]
+        varying = _varying_keys(others)
+        combined = [
+            _with_varying_in_name(job, [o for o in rest if o.split("=", 1)[0] in varying]) + rest
+            for job in self.jobs
+            for rest in others
+        ]
         if not combined:
             raise HydraException("the table has no jobs: check hydra.sweeper.rows/only_actions")
+        combined = self._unrecorded(combined)
+        if not combined:
+            return []
         size = len(combined) if max_batch_size in (None, -1) else max_batch_size
         return [combined[i : i + size] for i in range(0, len(combined), size)]
+
+    def _unrecorded(self, jobs: list[list[str]]) -> list[list[str]]:
+        """With ``record=DIR``, the jobs whose results are not yet in ``DIR/<job name>``:
+        re-running a record's sweep (on any machine) runs only what it still lacks."""
+        record = self.config.get("record") if self.config is not None else None
+        if not record:
+            return jobs
+        todo = [job for job in jobs if not (Path(record) / _subdir(job) / "results.json").exists()]
+        if len(todo) < len(jobs):
+            log.info(
+                "record %s: %d of %d jobs already recorded",
+                record,
+                len(jobs) - len(todo),
+                len(jobs),
+            )
+        return todo
+
+
+def _varying_keys(products: list[list[str]]) -> set[str]:
+    """Keys of the command line's own sweep that take more than one value."""
+    values: dict[str, set[str]] = {}
+    for overrides in products:
+        for override in overrides:
+            key, _, value = override.partition("=")
+            values.setdefault(key, set()).add(value)
+    return {key for key, seen in values.items() if len(seen) > 1}
+
+
+def _with_varying_in_name(job: list[str], varying: list[str]) -> list[str]:
+    """A job whose folder name also carries the command-line overrides that vary."""
+    if not varying:
+        return job
+    *rest, subdir = job
+    return [*rest, _subdir_override(f"{_subdir([subdir])}/{safe_part(','.join(varying))}")]
+
+
+def _subdir_override(name: str) -> str:
+    return f"hydra.sweep.subdir='{name}'"  # quoted: a name may hold "=" and ","
+
+
+def _subdir(job: list[str]) -> str:
+    return next(o.split("=", 1)[1].strip("'") for o in job if o.startswith("hydra.sweep.subdir="))

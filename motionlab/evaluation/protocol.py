@@ -56,17 +56,18 @@ Forecaster = Callable[[torch.Tensor, int], torch.Tensor]
 METRICS: dict[str, str] = {"euler": "", "mm": "_mm"}
 
 
-def evaluate_windows(
+def window_errors(
     forecast_euler: Forecaster,
     windows: Mapping[str, torch.Tensor],
     normalization: Normalization,
     source_frames: int = 50,
 ) -> dict[str, dict[str, torch.Tensor]]:
-    """Mean error per predicted frame: {metric: {action: (T,) float64}}.
+    """Each window's error per predicted frame: {metric: {action: (windows, T)}}.
 
-    ``windows[action]`` is (8, source_frames + T, width) in model space;
-    ``forecast_euler(observed, T)`` returns (8, T, 99) Euler poses. Metrics: "euler" (the
-    paper's) and "mm" (mean per-joint position error of the 22 moving joints).
+    ``windows[action]`` is (N, source_frames + T, width) in model space;
+    ``forecast_euler(observed, T)`` returns (N, T, 99) Euler poses. Metrics: "euler" (the
+    paper's) and "mm" (mean per-joint position error of the 22 moving joints). Kept per
+    window so that two models can be compared on the same windows (paired).
     """
     errors: dict[str, dict[str, torch.Tensor]] = {metric: {} for metric in METRICS}
     if not windows:
@@ -80,9 +81,30 @@ def evaluate_windows(
     sizes = [len(windows[a]) for a in actions]
     pairs = zip(actions, predicted.split(sizes), target.split(sizes), strict=True)
     for action, action_predicted, action_target in pairs:
-        errors["euler"][action] = euler_error(action_predicted, action_target).mean(dim=0)
-        errors["mm"][action] = position_error(action_predicted, action_target).mean(dim=0)
+        errors["euler"][action] = euler_error(action_predicted, action_target)
+        errors["mm"][action] = position_error(action_predicted, action_target)
     return errors
+
+
+def evaluate_windows(
+    forecast_euler: Forecaster,
+    windows: Mapping[str, torch.Tensor],
+    normalization: Normalization,
+    source_frames: int = 50,
+) -> dict[str, dict[str, torch.Tensor]]:
+    """The protocol's numbers: the mean over windows of :func:`window_errors`,
+    {metric: {action: (T,)}}."""
+    return mean_over_windows(window_errors(forecast_euler, windows, normalization, source_frames))
+
+
+def mean_over_windows(
+    per_window: dict[str, dict[str, torch.Tensor]],
+) -> dict[str, dict[str, torch.Tensor]]:
+    """{metric: {action: (windows, T)}} -> {metric: {action: (T,)}}."""
+    return {
+        metric: {action: e.mean(dim=0) for action, e in per_action.items()}
+        for metric, per_action in per_window.items()
+    }
 
 
 def pick_ms(per_frame: torch.Tensor, ms: Sequence[int] = REPORT_MS) -> dict[int, float]:

@@ -78,9 +78,10 @@ def write_results(results: dict[str, Any], folder: str | Path) -> list[Path]:
     return [json_file, csv_file]
 
 
-def print_and_write(results: dict[str, Any], folder: str | Path) -> list[Path]:
+def print_and_write(results: dict[str, Any], folder: str | Path, quiet: bool = False) -> list[Path]:
     """What every command ends with: the tables on the terminal, the files in its run folder."""
-    print(format_tables(results))
+    if not quiet:
+        print(format_tables(results))
     files = write_results(results, folder)
     print("wrote " + ", ".join(str(f) for f in files))
     return files

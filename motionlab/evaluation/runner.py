@@ -18,9 +18,10 @@ from motionlab.evaluation.protocol import (
     PROTOCOL_NAME,
     REPORT_MS,
     Forecaster,
-    evaluate_windows,
+    mean_over_windows,
     pick_ms,
     to_euler,
+    window_errors,
 )
 
 
@@ -76,9 +77,10 @@ def evaluate_model(
         action: torch.from_numpy(data.test_windows(action, frames)).to(device)
         for action in data.evaluable_actions
     }
-    curves = evaluate_windows(
+    per_window = window_errors(
         euler_forecaster(model, data.normalization), windows, data.normalization
     )
+    curves = mean_over_windows(per_window)
     reported = [m for m in ms if m <= horizon_ms]
     results: dict[str, Any] = {
         "model": name or getattr(model, "name", type(model).__name__),
@@ -97,6 +99,11 @@ def evaluate_model(
             else {}
         )
         results["per_frame" + suffix] = {a: c.tolist() for a, c in curves[metric].items()}
+        # each window's curve, in the protocol's window order, for paired comparisons
+        results["per_window" + suffix] = {
+            a: [[round(float(v), 6) for v in row] for row in e.tolist()]
+            for a, e in per_window[metric].items()
+        }
     results["evaluated_actions"] = list(data.evaluable_actions)
     results["missing_actions"] = list(data.missing_actions)
     results["missing_recordings"] = [s.relpath for s in data.missing]

@@ -1,0 +1,26 @@
+# @package _global_
+# The reproduction record in results/ (RESULTS.md is its report): every trained row of
+# Tables 1 and 2 at 10,000 steps, seed 0, bf16-mixed, on the actions that have test
+# recordings in the shared partial release, and the baselines:
+#   python -m motionlab.train +table=record
+#   python -m motionlab.report results/ --out . --name RESULTS
+# Jobs already in results/ are skipped, so the same command completes a record begun on
+# another machine; an interrupted job resumes from its last checkpoint in hydra.sweep.dir.
+# With the full release: hydra.sweeper.only_actions=null data.allow_missing=false.
+defaults:
+  - all
+  - _self_
+
+record: results
+data:
+  allow_missing: true
+trainer:
+  max_steps: 10000
+  precision: bf16-mixed
+  enable_progress_bar: false
+hydra:
+  sweep:
+    dir: ${paths.output_dir}/record
+  sweeper:
+    only_actions: [walking, eating, smoking, greeting, phoning, posing, purchases, sitting,
+                   takingphoto, walkingdog, walkingtogether]

@@ -1,0 +1,87 @@
+"""Where a result came from: the code, the command, the machine and the time it took.
+
+Every results file carries this, so a number in a committed record can be traced back to
+the commit and the exact overrides that produced it, and rerun.
+"""
+
+from __future__ import annotations
+
+import platform
+import subprocess
+import sys
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+import torch
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def git_commit(folder: Path = REPO) -> dict[str, Any]:
+    """The checkout's commit and whether tracked files differ from it (None outside git)."""
+
+    def git(*args: str) -> str | None:
+        try:
+            done = subprocess.run(
+                ["git", "-C", str(folder), *args], capture_output=True, text=True, timeout=10
+            )
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return done.stdout.strip() if done.returncode == 0 else None
+
+    commit = git("rev-parse", "HEAD")
+    dirty = git("status", "--porcelain", "--untracked-files=no")
+    return {"commit": commit, "dirty": None if dirty is None else bool(dirty)}
+
+
+def hydra_overrides() -> list[str]:
+    """The job's own overrides (a sweep job's included), or [] outside a Hydra app."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        return list(HydraConfig.get().overrides.task)
+    except (ImportError, ValueError):
+        return []
+
+
+def describe_device(device: torch.device | str) -> str:
+    """A device in words: the GPU's name, or the CPU's architecture and thread count."""
+    device = torch.device(device)
+    if device.type == "cuda":
+        return f"cuda: {torch.cuda.get_device_name(device)}"
+    return f"cpu: {platform.machine()}, {torch.get_num_threads()} threads"
+
+
+def provenance(
+    device: torch.device | str,
+    precision: str | None,
+    started: datetime,
+    code: dict[str, Any],
+    **extra: Any,
+) -> dict[str, Any]:
+    """Everything needed to say how a results file was made, and to make it again.
+
+    ``code`` is :func:`git_commit` read when the job started: the checkout may move on
+    while a long run holds the code it imported.
+    """
+    finished = datetime.now(timezone.utc)
+    return {
+        **code,
+        "command": " ".join(["python", "-m", _module_name(), *hydra_overrides()]),
+        "overrides": hydra_overrides(),
+        "device": describe_device(device),
+        "precision": precision,
+        "torch": torch.__version__,
+        "python": platform.python_version(),
+        "started": started.isoformat(timespec="seconds"),
+        "wall_s": round((finished - started).total_seconds(), 1),
+        **extra,
+    }
+
+
+def _module_name() -> str:
+    """``motionlab.train`` when run as ``python -m motionlab.train`` (else the script)."""
+    main = sys.modules.get("__main__")
+    spec = getattr(main, "__spec__", None)
+    return spec.name if spec is not None else Path(sys.argv[0]).name
