@@ -13,7 +13,7 @@ defaults:
   - weights: tied
   - loss: sampling
   - horizon: 400ms
-  - optim: multi_action
+  - optim: sgd
   - trainer: default
   - logger: tensorboard
   - callbacks: default

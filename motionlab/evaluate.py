@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import hydra
-from hydra.utils import instantiate, to_absolute_path
+from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 from torch import nn
 
@@ -26,10 +26,11 @@ from motionlab.errors import ConfigError
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.lit import MotionForecaster
+from motionlab.models.contract import build_forecaster, model_name
 
 
 @dataclass
-class Forecaster:
+class EvaluationTarget:
     """A model to evaluate, the data to evaluate it on, and what the report groups it by."""
 
     model: nn.Module
@@ -39,14 +40,16 @@ class Forecaster:
     trained_on: str = "all"  # "all" or the one action a single-action model knows
 
 
-def load_forecaster(cfg: DictConfig) -> Forecaster:
+def load_forecaster(cfg: DictConfig) -> EvaluationTarget:
     """The model (``ckpt=...`` or ``model=...``) and the data to evaluate it on.
 
     A checkpoint brings its own model, statistics, actions and one-hot setting, so only
     the test subject's recordings are read.
     """
     if not cfg.ckpt:
-        return Forecaster(instantiate(cfg.model).to(cfg.device), data_from_config(cfg.data))
+        data = data_from_config(cfg.data)
+        model, _ = build_forecaster(OmegaConf.to_container(cfg.model, resolve=True), data.width)
+        return EvaluationTarget(model.to(cfg.device), data)
     module = load_checkpoint(to_absolute_path(str(cfg.ckpt)), cfg.device)
     actions = list(module.hparams.actions)
     data = data_from_config(
@@ -56,10 +59,10 @@ def load_forecaster(cfg: DictConfig) -> Forecaster:
         actions=actions,
         one_hot=module.hparams.one_hot,
     )
-    return Forecaster(
+    return EvaluationTarget(
         module.model,
         data,
-        name=f"{module.model.name} ({Path(str(cfg.ckpt)).name})",
+        name=f"{model_name(module.model)} ({Path(str(cfg.ckpt)).name})",
         row=module.hparams.get("row"),
         trained_on=actions[0] if len(actions) == 1 else "all",
     )
@@ -77,9 +80,19 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
 
 
 def load_checkpoint(path: str, device: str) -> MotionForecaster:
+    """A training checkpoint as its LightningModule, in evaluation mode."""
     if not Path(path).is_file():
         raise ConfigError(f"ckpt={path}: no such checkpoint file")
-    return MotionForecaster.load_from_checkpoint(path, map_location=device).eval()
+    try:
+        return MotionForecaster.load_from_checkpoint(path, map_location=device).eval()
+    except ConfigError:
+        raise
+    except Exception as error:  # truncated, not a zip, not ours, written by other code...
+        first = str(error).strip().splitlines()[0] if str(error).strip() else ""
+        raise ConfigError(
+            f"ckpt={path}: not a readable motionlab checkpoint ({type(error).__name__}: "
+            f"{first[:200]}); point ckpt= at a .ckpt that motionlab.train wrote"
+        ) from None
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")

@@ -1,4 +1,4 @@
-"""The LightningModule: the paper's loss, optimiser and schedule, and in-training evaluation."""
+"""The LightningModule: any forecaster's training loop, and in-training evaluation."""
 
 from __future__ import annotations
 
@@ -7,39 +7,41 @@ from typing import Any
 import lightning as L
 import torch
 from hydra.utils import instantiate
-from torch.nn import functional as F
 
 from motionlab.data.normalization import Normalization
 from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.evaluation.kinematics import euler_positions
 from motionlab.evaluation.protocol import REPORT_MS, evaluate_windows, pick_ms, to_euler
 from motionlab.evaluation.runner import euler_forecaster
+from motionlab.models.contract import build_forecaster, model_loss, space_of
 from motionlab.plots import skeleton_strip
+from motionlab.spaces import to_model_space
 
 
 class MotionForecaster(L.LightningModule):
-    """Trains a forecaster on standardised windows; scores it with the official protocol.
+    """Trains any forecaster (:mod:`motionlab.models.contract`) on the training windows,
+    in the space it declares; scores it with the official protocol.
 
-    Everything needed to evaluate a checkpoint later (model spec, normalisation
+    Everything needed to evaluate a checkpoint later (model config, normalisation
     statistics, actions, one-hot) is a hyperparameter, so it travels with the checkpoint.
+    ``optim`` holds the optimiser and schedule as Hydra partials (``conf/optim/``).
     """
 
     def __init__(
         self,
         model: dict[str, Any],
-        input_size: int,
+        data_width: int,
         normalization: dict[str, list],
         actions: list[str],
         one_hot: bool,
-        lr: float = 0.005,
-        lr_decay: float = 0.95,
-        lr_decay_steps: int = 10_000,
+        optim: dict[str, Any],
         log_strip: bool = True,
         row: str | None = None,
     ) -> None:
         super().__init__()
         self.save_hyperparameters()
-        self.model = instantiate(model, input_size=input_size)
+        self.model, self.input_size = build_forecaster(model, data_width)
+        self.space = space_of(self.model)
         self.normalization = Normalization.from_state_dict(normalization)
         self._val_errors: dict[str, dict[str, torch.Tensor]] = {}
         self._strip: tuple[str, tuple[torch.Tensor, ...]] | None = None
@@ -48,10 +50,11 @@ class MotionForecaster(L.LightningModule):
         return self.model(observed, future_frames)
 
     def training_step(self, batch: torch.Tensor, batch_idx: int) -> torch.Tensor:
-        observed, targets = batch[:, :SOURCE_FRAMES], batch[:, SOURCE_FRAMES:]
+        frames = to_model_space(batch, self.space, self.normalization).to(batch.dtype)
+        observed, targets = frames[:, :SOURCE_FRAMES], frames[:, SOURCE_FRAMES:]
         predicted = self.model(observed, targets.shape[1], targets=targets)
-        # over every output column (label columns too, as the official loss) and step
-        loss = F.mse_loss(predicted, targets)
+        # by default over every output column (label columns too, as the official loss)
+        loss = model_loss(self.model, predicted, targets)
         self.log("train/loss", loss, on_step=True, on_epoch=False, prog_bar=True)
         return loss
 
@@ -125,12 +128,18 @@ class MotionForecaster(L.LightningModule):
         )
 
     def configure_optimizers(self) -> dict[str, Any]:
-        """Plain SGD; the rate times 0.95 every 10k steps (official schedule)."""
-        optimizer = torch.optim.SGD(self.parameters(), lr=self.hparams.lr)
-        scheduler = torch.optim.lr_scheduler.StepLR(
-            optimizer, step_size=self.hparams.lr_decay_steps, gamma=self.hparams.lr_decay
-        )
+        """The configured optimiser and schedule (default: the paper's plain SGD, the rate
+        x0.95 every 10k steps), the schedule stepped every ``interval``."""
+        optim = self.hparams.optim
+        optimizer = instantiate(optim["optimizer"])(self.parameters())
+        if not optim.get("scheduler"):
+            return {"optimizer": optimizer}
+        scheduler = instantiate(optim["scheduler"])(optimizer)
         return {
             "optimizer": optimizer,
-            "lr_scheduler": {"scheduler": scheduler, "interval": "step", "frequency": 1},
+            "lr_scheduler": {
+                "scheduler": scheduler,
+                "interval": optim.get("interval", "step"),
+                "frequency": 1,
+            },
         }

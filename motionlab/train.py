@@ -22,16 +22,17 @@ from typing import Any
 
 import hydra
 import lightning as L
-from hydra.utils import get_class, instantiate, to_absolute_path
+from hydra.utils import instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.checkpoint_io import AtomicCheckpointIO
-from motionlab.config import actions_of, data_arguments, data_from_config, friendly_errors
+from motionlab.config import actions_of, data_arguments, friendly_errors
 from motionlab.datamodule import MotionDataModule
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.jobs import job_name
 from motionlab.lit import MotionForecaster
+from motionlab.models.contract import is_trainable
 from motionlab.provenance import git_commit, provenance
 
 
@@ -48,12 +49,12 @@ def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
     data = datamodule.load()
     module = MotionForecaster(
         model=OmegaConf.to_container(cfg.model, resolve=True),
-        input_size=data.width,
+        data_width=data.width,
         normalization=data.normalization.state_dict(),
         actions=list(data.actions),
         one_hot=data.one_hot,
+        optim=OmegaConf.to_container(cfg.optim, resolve=True),
         row=cfg.row,
-        **OmegaConf.to_container(cfg.optim, resolve=True),
     )
     return datamodule, module
 
@@ -73,14 +74,13 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         print(f"{finished} exists: this job has finished, nothing to do")
         return json.loads(finished.read_text())
     L.seed_everything(int(cfg.seed), workers=True)
-    if not getattr(get_class(cfg.model._target_), "trainable", True):
-        model = instantiate(cfg.model)
+    datamodule, module = build(cfg)
+    if not is_trainable(module.model):
         results = evaluate_model(
-            model, data_from_config(cfg.data), horizon_ms=int(cfg.eval_horizon_ms)
+            module.model, datamodule.load(), horizon_ms=int(cfg.eval_horizon_ms)
         )
         results["provenance"] = provenance("cpu", None, started, code)
         return _describe(results, cfg, step=0, checkpoint=None)
-    datamodule, module = build(cfg)
     callbacks = [instantiate(c) for c in cfg.callbacks.values()]
     trainer: L.Trainer = instantiate(
         cfg.trainer,
@@ -107,7 +107,6 @@ def _describe(
     results: dict[str, Any], cfg: DictConfig, step: int, checkpoint: str | None
 ) -> dict[str, Any]:
     """Add what the report needs to group runs: row, action trained on, seed, config."""
-    results["model"] = _run_name(cfg)
     results["row"] = cfg.row
     results["trained_on"] = actions_of(cfg.data)
     results["seed"] = int(cfg.seed)
@@ -115,16 +114,6 @@ def _describe(
     results["checkpoint"] = checkpoint
     results["config"] = OmegaConf.to_container(cfg, resolve=True)
     return results
-
-
-def _run_name(cfg: DictConfig) -> str:
-    model = cfg.model
-    if "residual" not in model:  # a baseline
-        return instantiate(model).name
-    parts = ["residual" if model.residual else "seq2seq"]
-    parts.append("tied" if model.tied else "untied")
-    parts.append(model.decoding)
-    return "_".join(parts)
 
 
 def record_folder(cfg: DictConfig) -> Path | None:

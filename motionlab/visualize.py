@@ -25,6 +25,7 @@ from motionlab.evaluate import load_forecaster
 from motionlab.evaluation.kinematics import euler_positions
 from motionlab.evaluation.protocol import to_euler
 from motionlab.evaluation.runner import euler_forecaster
+from motionlab.models.contract import model_name
 from motionlab.plots import save_animation, save_strip
 
 
@@ -39,12 +40,18 @@ def forecast_positions(model, data: MotionData, action: str, window: int, horizo
     if not 0 <= window < NUM_TEST_WINDOWS:
         raise ConfigError(f"window={window}: choose 0..{NUM_TEST_WINDOWS - 1}")
     frames = horizon_ms // FRAME_MS
-    windows = torch.from_numpy(data.test_windows(action, frames))
+    weight = next(iter(model.parameters()), None)
+    device = weight.device if weight is not None else torch.device("cpu")
+    windows = torch.from_numpy(data.test_windows(action, frames)).to(device)
     observed = windows[:, :SOURCE_FRAMES]
     predicted = euler_forecaster(model.eval(), data.normalization)(observed, frames)
     truth = to_euler(windows, data.normalization)
-    positions = euler_positions(truth[window])
-    return positions[:SOURCE_FRAMES], positions[SOURCE_FRAMES:], euler_positions(predicted[window])
+    positions = euler_positions(truth[window]).cpu()
+    return (
+        positions[:SOURCE_FRAMES],
+        positions[SOURCE_FRAMES:],
+        euler_positions(predicted[window]).cpu(),
+    )
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="visualize")
@@ -54,7 +61,7 @@ def main(cfg: DictConfig) -> None:
     observed, truth, predicted = forecast_positions(
         forecaster.model, forecaster.data, str(cfg.action), int(cfg.window), int(cfg.horizon_ms)
     )
-    name = forecaster.name or getattr(forecaster.model, "name", "model")
+    name = forecaster.name or model_name(forecaster.model)
     title = f"{name} — {cfg.action}, window {cfg.window}"
     folder = Path(cfg.paths.run_dir)
     stem = f"{cfg.action}_{cfg.window}"

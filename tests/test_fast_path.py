@@ -1,19 +1,44 @@
-"""The fast training path computes what the plain per-step port computes."""
+"""The fused GRU implementation computes what the reference implementation computes."""
 
 from __future__ import annotations
 
 import pytest
 import torch
 
-from motionlab.models import Seq2SeqGRU
-from motionlab.models.naive import naive_forward
+from motionlab.models import GRUStack, Seq2SeqGRU
+
+
+def run_with(impl: str):
+    """``forward(model, observed, frames, targets)`` with every GRU of the model on ``impl``."""
+
+    def forward(model, observed, frames, targets=None):
+        stacks = [m for m in model.modules() if isinstance(m, GRUStack)]
+        before = [s.impl for s in stacks]
+        for s in stacks:
+            s.impl = impl
+        try:
+            return model(observed, frames, targets)
+        finally:
+            for s, old in zip(stacks, before, strict=True):
+                s.impl = old
+
+    return forward
+
+
+fused, reference = run_with("fused"), run_with("reference")
 
 
 @pytest.mark.parametrize(
     ("residual", "tied", "decoding", "layers"),
-    [(True, True, "sampling", 1), (False, False, "supervised", 1), (True, False, "sampling", 2)],
+    [
+        (True, True, "sampling", 1),
+        (False, False, "supervised", 1),
+        (True, False, "sampling", 2),
+        (True, False, "supervised", 2),
+        (False, True, "supervised", 2),
+    ],
 )
-def test_loss_and_gradients_equal_the_plain_loop(residual, tied, decoding, layers) -> None:
+def test_loss_and_gradients_equal_the_reference(residual, tied, decoding, layers) -> None:
     torch.manual_seed(0)
     model = Seq2SeqGRU(
         20, 64, num_layers=layers, residual=residual, tied=tied, decoding=decoding
@@ -27,8 +52,8 @@ def test_loss_and_gradients_equal_the_plain_loop(residual, tied, decoding, layer
         loss.backward()
         return loss.detach(), {n: p.grad.clone() for n, p in model.named_parameters()}
 
-    fast_loss, fast = loss_and_grads(Seq2SeqGRU.forward)
-    plain_loss, plain = loss_and_grads(naive_forward)
+    fast_loss, fast = loss_and_grads(fused)
+    plain_loss, plain = loss_and_grads(reference)
     assert torch.allclose(fast_loss, plain_loss, rtol=1e-12)
     assert fast.keys() == plain.keys()
     for name in fast:
@@ -36,11 +61,33 @@ def test_loss_and_gradients_equal_the_plain_loop(residual, tied, decoding, layer
     assert any(g.abs().sum() > 0 for g in fast.values())
 
 
-def test_inference_needs_no_gradient_bookkeeping() -> None:
+def test_auto_picks_fused_for_fp32_on_the_cpu_and_reference_otherwise() -> None:
+    from motionlab.models.fused import native
+
     model = Seq2SeqGRU(10, 32)
-    with torch.no_grad():
-        out = model(torch.randn(2, 50, 10), 5)
-    assert out.shape == (2, 5, 10) and not out.requires_grad
+    expected = "fused" if native.ops() is not None else "reference"
+    assert model.decoder.implementation() == expected
+    assert model.double().decoder.implementation() == "reference"
+    assert Seq2SeqGRU(10, 32, impl="reference").decoder.implementation() == "reference"
+
+
+def test_the_reference_never_loads_the_fused_code() -> None:
+    """``impl=reference`` (and CUDA or float64 under ``auto``) builds no C++ extension."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, torch\n"
+        "from motionlab.models import Seq2SeqGRU\n"
+        "m = Seq2SeqGRU(6, 8, impl='reference')\n"
+        "m(torch.randn(2, 50, 6), 3).sum().backward()\n"
+        "m2 = Seq2SeqGRU(6, 8).double()\n"
+        "m2(torch.randn(2, 50, 6, dtype=torch.float64), 3).sum().backward()\n"
+        "print('motionlab.models.fused' in sys.modules)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "False"
 
 
 def test_mixed_precision_runs_and_stays_close_to_fp32() -> None:
@@ -63,34 +110,37 @@ def test_mixed_precision_runs_and_stays_close_to_fp32() -> None:
     assert torch.nn.functional.cosine_similarity(full, mixed, dim=0) > 0.99
 
 
-def test_fp32_training_step_matches_the_plain_loop_at_full_size() -> None:
+@pytest.mark.parametrize(
+    ("tied", "decoding", "layers"), [(True, "sampling", 1), (False, "supervised", 2)]
+)
+def test_fp32_training_step_matches_the_reference_at_full_size(tied, decoding, layers) -> None:
     """The paper's size in fp32: feature-major products and deferred weight gradients
     change only the order of the sums, so loss and gradients agree to float rounding."""
     torch.manual_seed(0)
-    model = Seq2SeqGRU(69, 1024)
+    model = Seq2SeqGRU(69, 1024, num_layers=layers, tied=tied, decoding=decoding)
     window = torch.randn(16, 60, 69)
     observed, targets = window[:, :50], window[:, 50:]
 
     def loss_and_grads(forward):
         model.zero_grad()
-        loss = ((forward(model, observed, 10) - targets) ** 2).mean()
+        loss = ((forward(model, observed, 10, targets) - targets) ** 2).mean()
         loss.backward()
         return loss.detach(), torch.cat([p.grad.flatten() for p in model.parameters()])
 
-    fast_loss, fast = loss_and_grads(Seq2SeqGRU.forward)
-    plain_loss, plain = loss_and_grads(naive_forward)
+    fast_loss, fast = loss_and_grads(fused)
+    plain_loss, plain = loss_and_grads(reference)
     assert torch.allclose(fast_loss, plain_loss, rtol=1e-5)
     assert torch.allclose(fast, plain, rtol=1e-3, atol=1e-6 * plain.abs().max().item())
     assert plain.abs().max() > 0
 
 
-def test_inference_computes_what_the_plain_port_computes() -> None:
+def test_inference_computes_what_the_reference_computes() -> None:
     """Without autograd the step takes its own path (no Function, no bookkeeping)."""
     torch.manual_seed(0)
     model = Seq2SeqGRU(12, 32, num_layers=2).double()
     observed = torch.randn(3, 50, 12, dtype=torch.float64)
     with torch.no_grad():
-        inferred, plain = model(observed, 7), naive_forward(model, observed, 7)
+        inferred, plain = fused(model, observed, 7), reference(model, observed, 7)
     assert torch.allclose(inferred, plain, rtol=1e-12)
 
 
@@ -119,16 +169,16 @@ def test_torch_compile_keeps_every_gradient() -> None:
 def test_a_second_backward_counts_only_what_it_reaches() -> None:
     """retain_graph: uses the first backward reached and the second does not must not
     keep their first gradients in the deferred weight gradients."""
-    from motionlab.models.seq2seq import StackedGRU
+    from motionlab.models.fused import FusedUnroll
 
     torch.manual_seed(0)
-    stack = StackedGRU(5, 12, 1, "tensorflow").double()
+    stack = GRUStack(5, 12, 1, "tensorflow").double()
     xs = torch.randn(4, 3, 5, dtype=torch.float64)
-    products = stack.products(4)
+    unroll = FusedUnroll(stack.cells, 4)
     states = [torch.zeros(3, 12, dtype=torch.float64)]
     outputs = []
     for x in xs:
-        states = stack(x, states, products)
+        states = unroll.step(x, states)
         outputs.append(states[0])
     outputs[3].sum().backward(retain_graph=True)
     stack.zero_grad()
@@ -136,14 +186,14 @@ def test_a_second_backward_counts_only_what_it_reaches() -> None:
     second = {n: p.grad.clone() for n, p in stack.named_parameters()}
     # the first step on its own
     stack.zero_grad()
-    alone = stack(xs[0], [torch.zeros(3, 12, dtype=torch.float64)], stack.products(1))
+    alone = FusedUnroll(stack.cells, 1).step(xs[0], [torch.zeros(3, 12, dtype=torch.float64)])
     alone[0].sum().backward()
     for name, p in stack.named_parameters():
         assert torch.allclose(second[name], p.grad, rtol=1e-10, atol=1e-12), name
 
 
 def test_the_decoder_input_projection_stays_fp32_under_autocast() -> None:
-    from motionlab.models.deferred import DeferredWeight, deferred_linear
+    from motionlab.models.fused.deferred import DeferredWeight, deferred_linear
 
     weight, bias = torch.randn(30, 7, requires_grad=True), torch.randn(30, requires_grad=True)
     x = torch.randn(7, 4)

@@ -7,7 +7,9 @@ import os
 import pytest
 import torch
 
-from motionlab.models import Seq2SeqGRU, gru_step, native
+from motionlab.models import Seq2SeqGRU
+from motionlab.models.fused import native
+from motionlab.models.fused import step as gru_step
 
 
 @pytest.fixture(scope="module")
@@ -180,7 +182,7 @@ def _loss_and_grads(model: Seq2SeqGRU, window: torch.Tensor, autocast: bool = Fa
 @pytest.mark.parametrize(("tied", "layers"), [(True, 1), (False, 1), (True, 2)])
 def test_training_step_matches_the_python_step(ops, monkeypatch, autocast, tied, layers) -> None:
     torch.manual_seed(0)
-    model = Seq2SeqGRU(20, 128, tied=tied, num_layers=layers)
+    model = Seq2SeqGRU(20, 128, tied=tied, num_layers=layers, impl="fused")
     window = torch.randn(8, 60, 20)
     fast_loss, fast = _loss_and_grads(model, window, autocast)
     monkeypatch.setattr(native, "ops", lambda: None)
@@ -199,7 +201,7 @@ def test_switched_off_the_python_step_runs(monkeypatch) -> None:
     monkeypatch.setenv(native.ENV, "0")
     try:
         assert native.ops() is None
-        model = Seq2SeqGRU(10, 32)
+        model = Seq2SeqGRU(10, 32, impl="fused")
         model(torch.randn(2, 50, 10), 5).sum().backward()
         assert all(p.grad is not None for p in model.parameters())
     finally:
@@ -225,7 +227,7 @@ def test_a_failed_build_warns_and_falls_back(monkeypatch) -> None:
 def test_one_window_inference_matches_the_python_step(ops, monkeypatch) -> None:
     """Batch 1, the tracking use case: (H, 1) tensors whose column stride is not 1."""
     torch.manual_seed(0)
-    model = Seq2SeqGRU(20, 64).eval()
+    model = Seq2SeqGRU(20, 64, impl="fused").eval()
     observed = torch.randn(1, 50, 20)
     with torch.no_grad():
         fast = model(observed, 10)
@@ -253,7 +255,7 @@ def test_bad_arguments_are_refused_before_anything_is_written(ops) -> None:
 
 def test_one_observed_frame_means_no_encoder_steps(ops, monkeypatch) -> None:
     torch.manual_seed(0)
-    model = Seq2SeqGRU(6, 16)
+    model = Seq2SeqGRU(6, 16, impl="fused")
     observed = torch.randn(3, 1, 6)
     fast_loss, fast = _loss_and_grads_of(model, observed)
     monkeypatch.setattr(native, "ops", lambda: None)

@@ -7,7 +7,7 @@ import math
 import pytest
 import torch
 
-from motionlab.models import Seq2SeqGRU, TFGRUCell, seq2seq
+from motionlab.models import Seq2SeqGRU, TFGRUCell
 
 torch.manual_seed(0)
 
@@ -73,18 +73,16 @@ def test_prediction_length_is_free() -> None:
 def captured_layer_outputs(model: Seq2SeqGRU, run, monkeypatch) -> list[torch.Tensor]:
     """The output layer's result at every decoder step, gradients retained."""
     outputs: list[torch.Tensor] = []
-    apply_layer = seq2seq.deferred_linear
 
-    def keep(x, weight, bias):
-        output = apply_layer(x, weight, bias)
-        if bias is model.output.bias:
-            output.retain_grad()
-            outputs.append(output)
-        return output
+    def keep(_module, _inputs, output):
+        output.retain_grad()
+        outputs.append(output)
 
-    monkeypatch.setattr(seq2seq, "deferred_linear", keep)
-    run()
-    monkeypatch.undo()
+    handle = model.output.register_forward_hook(keep)
+    try:
+        run()
+    finally:
+        handle.remove()
     return outputs
 
 
@@ -121,27 +119,9 @@ def test_supervised_decoding_feeds_ground_truth(monkeypatch) -> None:
     assert torch.equal(model(observed, 3), sampler(observed, 3))
 
 
-def test_checkpoints_with_the_old_state_kernel_layout_still_load() -> None:
-    """State kernels used to be stored (in, out) under *_kernel names; such checkpoints
-    must load into the (out, in) parameters and predict the same frames."""
-    torch.manual_seed(0)
-    model = Seq2SeqGRU(6, 8)
-    old = {}
-    for key, value in model.state_dict().items():
-        for name in ("gate_state", "candidate_state"):
-            if key.endswith(f"{name}_weight"):
-                key, value = key.replace(f"{name}_weight", f"{name}_kernel"), value.T.clone()
-        old[key] = value
-    assert any(key.endswith("gate_state_kernel") for key in old)
-    restored = Seq2SeqGRU(6, 8)
-    restored.load_state_dict(old)
-    observed = torch.randn(2, 50, 6)
-    assert torch.equal(restored(observed, 3), model(observed, 3))
-
-
 def test_a_seed_draws_the_same_weights_as_the_tensorflow_layout() -> None:
-    """Storing the state kernels transposed did not change which weights a seed gives:
-    they are the TF-layout draws, in the TF order, transposed."""
+    """A seed gives the TF-layout draws, in the TF order: the state kernels are those
+    draws transposed to (out, in)."""
     torch.manual_seed(7)
     cell = TFGRUCell(5, 4)
     torch.manual_seed(7)

@@ -60,13 +60,13 @@ def test_learning_rate_decays_in_steps(tmp_path: Path) -> None:
         *TINY,
         "trainer.max_steps=5",
         "trainer.val_check_interval=5",
-        "optim.lr_decay_steps=2",
+        "optim.scheduler.step_size=2",
         "optim.lr=0.1",
     )
     train(cfg)
     state = torch.load(tmp_path / "checkpoints" / "last.ckpt", weights_only=False)
     assert state["optimizer_states"][0]["param_groups"][0]["lr"] == pytest.approx(0.1 * 0.95**2)
-    assert state["hyper_parameters"]["lr"] == 0.1
+    assert state["hyper_parameters"]["optim"]["optimizer"]["lr"] == 0.1
 
 
 def final_weights(run_dir: Path) -> dict[str, torch.Tensor]:
@@ -169,12 +169,12 @@ def test_gradients_are_clipped_and_the_norm_before_clipping_is_logged() -> None:
     width, lr, clip = 6, 0.01, 1e-3
     module = MotionForecaster(
         model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": 8},
-        input_size=width,
+        data_width=width,
         normalization={"mean": [0.0] * 99, "std": [1.0] * 99, "dims_to_use": list(range(width))},
         actions=["walking"],
         one_hot=False,
         log_strip=False,
-        lr=lr,
+        optim={"optimizer": {"_target_": "torch.optim.SGD", "_partial_": True, "lr": lr}},
     )
 
     class Watch(L.Callback):

@@ -1,4 +1,6 @@
-# Plain SGD, as the paper: lr 0.005 for multi-action models.
+# The paper's multi-action rate: plain SGD at 0.005 (the `sgd` preset as it is).
+defaults:
+  - sgd
+  - _self_
+
 lr: 0.005
-lr_decay: 0.95           # multiplied in ...
-lr_decay_steps: 10000    # ... every 10k steps

@@ -48,7 +48,8 @@ def to_euler(normalized: torch.Tensor, normalization: Normalization) -> torch.Te
     return poses_to_euler(normalization.denormalize(normalized[..., : normalization.width]))
 
 
-Forecaster = Callable[[torch.Tensor, int], torch.Tensor]
+#: Observed standardised frames and a frame count -> predicted Euler poses.
+EulerForecast = Callable[[torch.Tensor, int], torch.Tensor]
 
 
 #: The metrics every evaluation reports (Euler-angle error, 3D joint error in mm) and the
@@ -57,7 +58,7 @@ METRICS: dict[str, str] = {"euler": "", "mm": "_mm"}
 
 
 def window_errors(
-    forecast_euler: Forecaster,
+    forecast_euler: EulerForecast,
     windows: Mapping[str, torch.Tensor],
     normalization: Normalization,
     source_frames: int = 50,
@@ -87,7 +88,7 @@ def window_errors(
 
 
 def evaluate_windows(
-    forecast_euler: Forecaster,
+    forecast_euler: EulerForecast,
     windows: Mapping[str, torch.Tensor],
     normalization: Normalization,
     source_frames: int = 50,

@@ -17,25 +17,28 @@ from motionlab.evaluation.protocol import (
     MIN_GT_STD,
     PROTOCOL_NAME,
     REPORT_MS,
-    Forecaster,
+    EulerForecast,
     mean_over_windows,
     pick_ms,
-    to_euler,
     window_errors,
 )
+from motionlab.models.contract import model_name, space_of
+from motionlab.spaces import euler_poses, to_model_space
 
 
-def euler_forecaster(model: nn.Module, normalization: Normalization) -> Forecaster:
-    """Wrap a model so that it maps standardised observed frames to Euler poses.
-
-    Baselines (``space == "euler"``) read Euler angles; learned models read and write
-    standardised exp-maps, turned into Euler poses afterwards.
-    """
-    if getattr(model, "space", "normalized") == "euler":
-        return lambda observed, frames: model(to_euler(observed, normalization), frames)
+def euler_forecaster(model: nn.Module, normalization: Normalization) -> EulerForecast:
+    """Wrap a model so that it maps standardised observed frames to Euler poses, converting
+    to and from the space the model declares (:mod:`motionlab.models.contract`)."""
+    space = space_of(model)
+    # models with weights get inputs in their dtype; parameter-free baselines keep the
+    # conversion's float64, as the official baseline code computed
+    weight = next(iter(model.parameters()), None)
 
     def forecast(observed: torch.Tensor, frames: int) -> torch.Tensor:
-        return to_euler(model(observed, frames), normalization)
+        inputs = to_model_space(observed, space, normalization)
+        if weight is not None:
+            inputs = inputs.to(weight.dtype)
+        return euler_poses(model(inputs, frames), space, normalization)
 
     return forecast
 
@@ -83,7 +86,7 @@ def evaluate_model(
     curves = mean_over_windows(per_window)
     reported = [m for m in ms if m <= horizon_ms]
     results: dict[str, Any] = {
-        "model": name or getattr(model, "name", type(model).__name__),
+        "model": name or model_name(model),
         "protocol": protocol_description(frames),
         "source": data.source,
         "ms": reported,

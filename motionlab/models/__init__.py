@@ -1,6 +1,11 @@
-"""Forecasting models: plain ``nn.Module`` s, free of Lightning and Hydra."""
+"""Forecasting models: plain ``nn.Module`` s, free of Lightning and Hydra.
+
+Every model follows the forecaster contract (:mod:`motionlab.models.contract`).
+"""
 
 from motionlab.models.baselines import RunningAverage, ZeroVelocity
-from motionlab.models.seq2seq import Seq2SeqGRU, TFGRUCell
+from motionlab.models.contract import Forecaster
+from motionlab.models.gru import GRUStack, TFGRUCell
+from motionlab.models.seq2seq import Seq2SeqGRU
 
-__all__ = ["RunningAverage", "Seq2SeqGRU", "TFGRUCell", "ZeroVelocity"]
+__all__ = ["Forecaster", "GRUStack", "RunningAverage", "Seq2SeqGRU", "TFGRUCell", "ZeroVelocity"]

@@ -1,197 +1,43 @@
-"""The paper's sequence-to-sequence GRU (Martinez et al. 2017, section 4).
+"""The paper's model: a sequence-to-sequence GRU (Martinez et al. 2017, section 4).
 
 An encoder GRU reads the observed frames; a decoder GRU, started from the encoder's state
-and the last observed frame, emits one frame per step through a linear layer. Options:
-a residual connection (the network then models velocities), tied or untied encoder and
-decoder weights, and sampling-based (feed back own predictions, gradients flowing through
-them) or supervised (feed ground truth) decoding.
+and the last observed frame, emits one frame per step through a linear output layer. The
+paper's switches:
 
-The cell is the TensorFlow 1.x GRU the official code used: the reset gate multiplies the
-state *before* the candidate's matrix product, and gates use one Glorot-uniform kernel
-over the concatenated [input; state]. Its initialisation decides which numbers come out
-(DESIGN.md 1.7), so it is the default; ``init="pytorch"`` gives PyTorch's defaults.
+- ``residual``: the output layer's result is *added* to the decoder's input frame, so
+  the network models velocities (section 4.3);
+- ``tied``: encoder and decoder are one GRU (the official code's default) or two;
+- ``decoding``: ``"sampling"`` feeds each prediction back as the next input, gradients
+  flowing through it (the sampling-based loss, section 4.1); ``"supervised"`` feeds the
+  ground-truth previous frame while training (the paper's "zero noise" rows);
+- the one-hot action label of supervised multi-action training is part of the frames
+  (label columns appended by the data), so it is read, predicted and fed back like any
+  other column, as in the official code.
+
+The GRU is the official TF 1.x cell with its initialisation (:mod:`motionlab.models.gru`,
+which also says how ``impl`` chooses between the readable and the fused implementation).
 """
 
 from __future__ import annotations
 
-import math
 from typing import Literal
 
 import torch
 from torch import nn
-from torch.autograd import Function
 
 from motionlab.errors import ConfigError
-from motionlab.models.deferred import DeferredWeight, deferred_linear
-from motionlab.models.gru_step import tf_gru_sequence, tf_gru_step
+from motionlab.models.contract import Forecaster
+from motionlab.models.gru import GRUStack, Impl, Init
 
-Init = Literal["tensorflow", "pytorch"]
 Decoding = Literal["sampling", "supervised"]
 
 #: Output layer weights and bias are uniform in this +- range in the official code.
 OUTPUT_INIT_RANGE = 0.04
 
 
-class TFGRUCell(nn.Module):
-    """GRU cell in the TensorFlow formulation: h' = u*h + (1-u)*tanh(W[x; r*h] + b).
+class Seq2SeqGRU(Forecaster):
+    """Encoder-decoder GRU on standardised exp-map frames (label columns included)."""
 
-    The TF kernels are stored split into their input and state rows, so the input part of
-    many steps can be computed in one matrix product (see :meth:`project_inputs`). The
-    state parts are stored transposed, (out, in) as in ``nn.Linear``, so that the step's
-    forward products are ``W @ x`` with the weight as it is stored
-    (:mod:`motionlab.models.deferred` says why).
-    """
-
-    def __init__(self, input_size: int, hidden_size: int, init: Init = "tensorflow") -> None:
-        super().__init__()
-        self.input_size, self.hidden_size = input_size, hidden_size
-        # [reset | update | candidate] columns for the input rows
-        self.input_kernel = nn.Parameter(torch.empty(input_size, 3 * hidden_size))
-        # [reset | update] and candidate rows for the state columns, (out, in)
-        self.gate_state_weight = nn.Parameter(torch.empty(2 * hidden_size, hidden_size))
-        self.candidate_state_weight = nn.Parameter(torch.empty(hidden_size, hidden_size))
-        self.bias = nn.Parameter(torch.empty(3 * hidden_size))
-        self.reset_parameters(init)
-        self._register_load_state_dict_pre_hook(_upgrade_state_kernels)
-
-    @torch.no_grad()
-    def reset_parameters(self, init: Init = "tensorflow") -> None:
-        h = self.hidden_size
-        if init == "tensorflow":
-            # Glorot-uniform over the full [in + H, 2H] gate and [in + H, H] candidate kernels
-            fan_in = self.input_size + h
-            gate_bound = math.sqrt(6.0 / (fan_in + 2 * h))
-            candidate_bound = math.sqrt(6.0 / (fan_in + h))
-            # drawn in the TF (in, out) layout, so a seed gives the same weights as before
-            # the state parts were stored transposed
-            self.input_kernel[:, : 2 * h].uniform_(-gate_bound, gate_bound)
-            self.gate_state_weight.copy_(torch.empty(h, 2 * h).uniform_(-gate_bound, gate_bound).T)
-            self.input_kernel[:, 2 * h :].uniform_(-candidate_bound, candidate_bound)
-            self.candidate_state_weight.copy_(
-                torch.empty(h, h).uniform_(-candidate_bound, candidate_bound).T
-            )
-            self.bias[: 2 * h].fill_(1.0)
-            self.bias[2 * h :].zero_()
-        elif init == "pytorch":
-            bound = 1.0 / math.sqrt(h)
-            for p in self.parameters():
-                p.uniform_(-bound, bound)
-        else:
-            raise ConfigError(f"model.init must be 'tensorflow' or 'pytorch', got {init!r}")
-
-    def project_inputs(self, inputs: torch.Tensor) -> torch.Tensor:
-        """Feature-major (in, B) -> (3H, B), or (in, T, B) -> (3H, T, B): the input part
-        of every gate, biases included, for all steps in one product."""
-        columns = inputs.reshape(self.input_size, -1)
-        projected = _KernelTimesColumns.apply(columns, self.input_kernel, self.bias)
-        return projected.view(3 * self.hidden_size, *inputs.shape[1:])
-
-    def step(
-        self,
-        projected: torch.Tensor,
-        state: torch.Tensor,
-        products: CellProducts | None = None,
-    ) -> torch.Tensor:
-        """One step from pre-projected inputs (3H, B) and the state (B, H)."""
-        products = products or CellProducts(self, uses=1)
-        return tf_gru_step(projected, state, products.gates, products.candidate)
-
-    def forward(self, inputs: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
-        """(B, in) inputs and (B, H) state -> the next state (B, H)."""
-        return self.step(self.project_inputs(inputs.T), state)
-
-
-class _KernelTimesColumns(Function):
-    """``kernel.T @ x + bias`` for an (in, out) kernel and (in, N) columns. Autograd's
-    own backward of that product builds the kernel's gradient as (out, in) from a
-    transposed copy of the (out, N) output gradient; here it is ``x @ d.T``, in the
-    kernel's own layout."""
-
-    @staticmethod
-    def forward(ctx, x: torch.Tensor, kernel: torch.Tensor, bias: torch.Tensor) -> torch.Tensor:  # type: ignore[override]
-        ctx.save_for_backward(x, kernel)
-        return torch.addmm(bias[:, None], kernel.T, x)
-
-    @staticmethod
-    def backward(ctx, d_out: torch.Tensor):  # type: ignore[override]
-        x, kernel = ctx.saved_tensors
-        d_x = kernel @ d_out if ctx.needs_input_grad[0] else None
-        d_kernel = x @ d_out.T if ctx.needs_input_grad[1] else None
-        d_bias = d_out.sum(1) if ctx.needs_input_grad[2] else None
-        return d_x, d_kernel, d_bias
-
-
-def _upgrade_state_kernels(state_dict: dict, prefix: str, *_args) -> None:
-    """Checkpoints written before the state kernels were stored (out, in) still load."""
-    for old, new in (
-        ("gate_state_kernel", "gate_state_weight"),
-        ("candidate_state_kernel", "candidate_state_weight"),
-    ):
-        if prefix + old in state_dict:
-            state_dict[prefix + new] = state_dict.pop(prefix + old).T.contiguous()
-
-
-class CellProducts:
-    """A cell's products over the ``uses`` steps of one sequence, weight gradients
-    deferred: the two state products and, for steps whose inputs arrive one at a time
-    (the decoder's), the input projection, which stays fp32 under autocast."""
-
-    def __init__(self, cell: TFGRUCell, uses: int) -> None:
-        self.gates = DeferredWeight(cell.gate_state_weight, uses)
-        self.candidate = DeferredWeight(cell.candidate_state_weight, uses)
-        self.inputs = DeferredWeight(cell.input_kernel.T, uses, autocast=False)
-
-
-class StackedGRU(nn.Module):
-    """``num_layers`` TF-style GRU cells, each reading the state of the one below."""
-
-    def __init__(self, input_size: int, hidden_size: int, num_layers: int, init: Init) -> None:
-        super().__init__()
-        self.cells = nn.ModuleList(
-            TFGRUCell(input_size if i == 0 else hidden_size, hidden_size, init)
-            for i in range(num_layers)
-        )
-
-    def products(self, steps: int) -> list[CellProducts]:
-        """State products for ``steps`` steps of one sequence; share them between all steps
-        of a forward pass (more steps than announced still work, at the cost of a copy)."""
-        return [CellProducts(cell, steps) for cell in self.cells]
-
-    def run(
-        self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
-    ) -> list[torch.Tensor]:
-        """Consume a (B, T, in) sequence, one layer at a time: each layer's inputs are
-        projected in one product and its steps run as one node
-        (:func:`~motionlab.models.gru_step.tf_gru_sequence`)."""
-        layer_inputs = inputs.permute(2, 1, 0)  # feature-major (in, T, B)
-        finals = []
-        for cell, state, product in zip(self.cells, states, products, strict=True):
-            # in the state's precision even under autocast (a small product; a bf16
-            # result would only be cast back)
-            with torch.autocast(inputs.device.type, enabled=False):
-                projected = cell.project_inputs(layer_inputs.to(state))
-            outputs, final = tf_gru_sequence(projected, state, product.gates, product.candidate)
-            finals.append(final)
-            layer_inputs = outputs.transpose(0, 1)  # (H, T, B) for the layer above
-        return finals
-
-    def forward(
-        self, inputs: torch.Tensor, states: list[torch.Tensor], products: list[CellProducts]
-    ) -> list[torch.Tensor]:
-        """One step for (B, in) inputs."""
-        new: list[torch.Tensor] = []
-        for cell, state, product in zip(self.cells, states, products, strict=True):
-            below = inputs if not new else new[-1]
-            # fp32 even under autocast, as in :meth:`run`
-            projected = deferred_linear(below.T.to(state), product.inputs, cell.bias)
-            new.append(cell.step(projected, state, product))
-        return new
-
-
-class Seq2SeqGRU(nn.Module):
-    """Encoder-decoder GRU forecasting standardised frames (label columns included)."""
-
-    #: reads and writes standardised exp-map frames (see ``motionlab.evaluation.runner``)
     space = "normalized"
 
     def __init__(
@@ -203,17 +49,20 @@ class Seq2SeqGRU(nn.Module):
         tied: bool = True,
         decoding: Decoding = "sampling",
         init: Init = "tensorflow",
+        impl: Impl = "auto",
     ) -> None:
         super().__init__()
         if decoding not in ("sampling", "supervised"):
             raise ConfigError(
                 f"model.decoding must be 'sampling' or 'supervised', got {decoding!r}"
             )
-        self.input_size, self.hidden_size, self.num_layers = input_size, hidden_size, num_layers
+        for key, value in (("hidden_size", hidden_size), ("num_layers", num_layers)):
+            if value < 1:
+                raise ConfigError(f"model.{key} must be a positive integer, got {value}")
         self.residual, self.tied, self.decoding = residual, tied, decoding
-        self.decoder = StackedGRU(input_size, hidden_size, num_layers, init)
+        self.decoder = GRUStack(input_size, hidden_size, num_layers, init, impl)
         self.encoder = (
-            self.decoder if tied else StackedGRU(input_size, hidden_size, num_layers, init)
+            self.decoder if tied else GRUStack(input_size, hidden_size, num_layers, init, impl)
         )
         self.output = nn.Linear(hidden_size, input_size)
         if init == "tensorflow":
@@ -222,10 +71,8 @@ class Seq2SeqGRU(nn.Module):
 
     @property
     def name(self) -> str:
-        return "residual" if self.residual else "seq2seq"
-
-    def initial_states(self, batch: int, like: torch.Tensor) -> list[torch.Tensor]:
-        return [like.new_zeros(batch, self.hidden_size) for _ in range(self.num_layers)]
+        kind = "residual" if self.residual else "seq2seq"
+        return f"{kind}_{'tied' if self.tied else 'untied'}_{self.decoding}"
 
     def forward(
         self,
@@ -235,32 +82,30 @@ class Seq2SeqGRU(nn.Module):
     ) -> torch.Tensor:
         """(B, S, C) observed frames -> (B, future_frames, C) predicted frames.
 
-        The encoder reads frames 0..S-2; the decoder starts from frame S-1. With
-        ``decoding="supervised"`` and ``targets`` given (training), each decoder step
-        after the first reads the ground-truth previous frame; otherwise it reads its own
-        previous prediction, without detaching it.
+        The encoder reads frames 0..S-2; the decoder starts from frame S-1. Supervised
+        decoding with ``targets`` given (training) reads the ground-truth previous frame
+        at each step after the first; otherwise the decoder reads its own previous
+        prediction, not detached.
         """
         encoder_steps = observed.shape[1] - 1
-        if self.tied:
-            decoder_products = encoder_products = self.decoder.products(
-                encoder_steps + future_frames
-            )
+        if self.tied:  # one GRU: one pass over encoder and decoder steps together
+            encoder = decoder = self.decoder.unroll(encoder_steps + future_frames)
         else:
-            encoder_products = self.encoder.products(encoder_steps)
-            decoder_products = self.decoder.products(future_frames)
-        states = self.encoder.run(
-            observed[:, :-1], self.initial_states(len(observed), observed), encoder_products
+            encoder = self.encoder.unroll(encoder_steps)
+            decoder = self.decoder.unroll(future_frames)
+
+        states = encoder.sequence(
+            observed[:, :-1], self.encoder.zero_states(len(observed), observed)
         )
+
         teacher = targets if self.decoding == "supervised" and targets is not None else None
         frame = observed[:, -1]
-        outputs = []
-        # nn.Linear's numbers (autocast included), its weight gradient deferred
-        output = DeferredWeight(self.output.weight, future_frames)
+        predictions = []
         for t in range(future_frames):
-            states = self.decoder(frame, states, decoder_products)
-            prediction = deferred_linear(states[-1].T, output, self.output.bias).T
+            states = decoder.step(frame, states)
+            prediction = self.output(states[-1])
             if self.residual:
                 prediction = prediction + frame
-            outputs.append(prediction)
+            predictions.append(prediction)
             frame = teacher[:, t] if teacher is not None else prediction
-        return torch.stack(outputs, dim=1)
+        return torch.stack(predictions, dim=1)

@@ -10,7 +10,7 @@ weight rather than the 16 rows multiplying it:
   ``W @ x.T`` (N x K times K x 16) streams the weight once as the left operand and is
   about 1.8x faster (fp32, 59 steps of a 2048 x 1024 and a 1024 x 1024 weight on the
   project's CPU: 63 -> 33 ms; bf16 26 -> 17 ms). The cell therefore works on
-  feature-major (features x batch) tensors, see :mod:`motionlab.models.gru_step`.
+  feature-major (features x batch) tensors, see :mod:`motionlab.models.fused.step`.
   The backward's ``W.T @ g`` wants ``W.T`` contiguous: one transposed copy per sequence,
   made at the first backward (training in bf16: together with the cast, in one read),
   where ``g @ W`` would cost more.
@@ -26,7 +26,7 @@ from __future__ import annotations
 import torch
 from torch.autograd import Function
 
-from motionlab.models import native
+from motionlab.models.fused import native
 
 
 class _Record:
@@ -106,7 +106,7 @@ class DeferredWeight:
     Pass :attr:`handle` to every autograd Function that uses the weight (it orders the
     final gradient product after their backwards); each use takes an
     :meth:`input_slots` in its forward and writes its output gradients into its
-    :meth:`grad_slots` in its backward, as :mod:`motionlab.models.gru_step` does.
+    :meth:`grad_slots` in its backward, as :mod:`motionlab.models.fused.step` does.
     """
 
     @torch.compiler.disable  # see gru_step.tf_gru_step

@@ -6,7 +6,7 @@ products have just pushed out of the cache, each with the interpreter around it:
 project's 2-core CPU that, not the matrix products, was most of the bf16 training step.
 The C++ file keeps the products as ATen calls and does everything between two products
 in one vectorised pass, split over the threads, and runs the encoder's steps in one call.
-It computes what :mod:`motionlab.models.gru_step`'s Python reference computes, to float
+It computes what :mod:`motionlab.models.fused.step`'s Python reference computes, to float
 rounding (its sigmoid and tanh are its own polynomials; ``tests/test_native.py``), and
 adds a tiled transposed copy of the weights, which ATen does at a fraction of the memory
 bandwidth.

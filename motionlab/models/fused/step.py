@@ -6,18 +6,18 @@ its own small allocation and kernel launch on (batch, 1024) tensors; at batch 16
 that bookkeeping costs as much as the arithmetic. Here the forward saves what the
 backward needs and the backward is the chain rule written out once, with the state
 products' weight gradients deferred to one product per sequence
-(:mod:`motionlab.models.deferred`). The encoder, whose inputs are all known in advance,
+(:mod:`motionlab.models.fused.deferred`). The encoder, whose inputs are all known in advance,
 runs all its steps in one node (:func:`tf_gru_sequence`); the decoder, whose next input
 may be its own prediction, one node per step (:func:`tf_gru_step`). The numbers are those
 of the plain formulation (``tests/test_fast_path.py``).
 
 The arithmetic exists twice with one signature: :func:`forward`, :func:`backward` and
 their sequence versions below, the readable reference, and their C++ twin
-(:mod:`motionlab.models.native`), which fuses each stretch of elementwise work into one
+(:mod:`motionlab.models.fused.native`), which fuses each stretch of elementwise work into one
 pass and runs whenever it is built and the tensors are fp32 on a CPU.
 
 Layout: the step works on feature-major (features, B) tensors, so that its products are
-``W @ x`` with the weight as the left operand (see :mod:`motionlab.models.deferred` for
+``W @ x`` with the weight as the left operand (see :mod:`motionlab.models.fused.deferred` for
 why); sequences are (features, T, B), each step's slice with contiguous rows. States are
 handed to callers as (B, H) views.
 
@@ -32,8 +32,8 @@ from __future__ import annotations
 import torch
 from torch.autograd import Function
 
-from motionlab.models import native
-from motionlab.models.deferred import DeferredWeight
+from motionlab.models.fused import native
+from motionlab.models.fused.deferred import DeferredWeight
 
 _tanh_backward = torch.ops.aten.tanh_backward.grad_input
 _sigmoid_backward = torch.ops.aten.sigmoid_backward.grad_input

@@ -1,0 +1,151 @@
+"""The forecaster contract: the one thing training, evaluation and the report rely on.
+
+Any ``torch.nn.Module`` that follows it trains with ``python -m motionlab.train
+model._target_=your.module.Class``, is scored by the protocol and lands in the report
+beside the paper's rows. Subclassing :class:`Forecaster` is optional: the framework reads
+the attributes below with these defaults, so a plain ``nn.Module`` (or a factory function
+returning one) works too.
+
+Constructor
+    Called with the model config's keys as keyword arguments plus ``input_size``: the
+    number of columns of a frame in the model's ``space`` (below). Everything the model
+    needs beyond that comes from its own config keys.
+
+``forward(observed, future_frames, targets=None) -> predicted``
+    ``observed`` (B, 50, input_size): 2 s of frames at 25 fps, in the model's space.
+    ``future_frames``: how many frames to predict (10 for the 400 ms loss, 25 for 1 s
+    in training; 25 in evaluation). ``targets`` (B, future_frames, input_size): the true
+    future, given in training only (teacher forcing may use it; evaluation never gives
+    it). Returns (B, future_frames, input_size) in the same space.
+
+``space`` (class attribute; default ``"normalized"``)
+    Which frames the model reads and writes. The framework converts, in training and in
+    evaluation alike:
+
+    - ``"normalized"``: exp-map columns standardised with the training set's mean and
+      std, constant columns (std < 1e-4) dropped, then the one-hot action label when the
+      data has one (``data.one_hot``). Outputs include the label columns: they are
+      counted in the loss, as in the paper's code, and ignored by the evaluation.
+    - ``"expmap"``: the release's raw 99 columns (global translation, then 32 joints'
+      exponential maps), no label.
+    - ``"euler"``: the same 99 columns as Euler angles (the protocol's metric space),
+      no label.
+
+``trainable`` (default: whether the model has parameters that require gradients)
+    ``False`` means nothing to learn: ``motionlab.train`` evaluates it straight away.
+
+``name`` (default: the class name)
+    How results files and the report's model column call it.
+
+``loss(predicted, targets)`` (optional; default: mean squared error over every column
+and frame, in the model's space)
+    Training minimises it.
+
+Checkpoints hold the model's config (``_target_`` and its keys), ``input_size`` and the
+state dict, together with the normalisation statistics, actions and label setting; a
+checkpoint of a model defined outside motionlab loads wherever its module is importable.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, Literal
+
+import torch
+from hydra.errors import InstantiationException
+from hydra.utils import get_object, instantiate
+from torch import nn
+from torch.nn import functional as F
+
+from motionlab.data.h36m import NUM_COLUMNS
+from motionlab.errors import ConfigError
+
+Space = Literal["normalized", "expmap", "euler"]
+SPACES: tuple[str, ...] = ("normalized", "expmap", "euler")
+
+
+class Forecaster(nn.Module):
+    """Base class of the project's models: the contract's defaults, written out."""
+
+    space: ClassVar[Space] = "normalized"
+
+    @property
+    def trainable(self) -> bool:
+        return any(p.requires_grad for p in self.parameters())
+
+    @property
+    def name(self) -> str:
+        return type(self).__name__
+
+    def forward(
+        self, observed: torch.Tensor, future_frames: int, targets: torch.Tensor | None = None
+    ) -> torch.Tensor:
+        raise NotImplementedError
+
+    def loss(self, predicted: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+        return F.mse_loss(predicted, targets)
+
+
+def space_of(target: Any) -> Space:
+    """A model's (or its class's, or factory's) declared space, checked."""
+    space = getattr(target, "space", "normalized")
+    if space not in SPACES:
+        raise ConfigError(
+            f"{getattr(target, '__name__', type(target).__name__)}.space is {space!r}; "
+            f"a forecaster's space must be one of {', '.join(SPACES)}"
+        )
+    return space
+
+
+def input_size_for(space: Space, normalized_width: int) -> int:
+    """Columns of a frame in ``space``, given the standardised data's width."""
+    return normalized_width if space == "normalized" else NUM_COLUMNS
+
+
+def is_trainable(model: nn.Module) -> bool:
+    trainable = getattr(model, "trainable", None)
+    if trainable is None:
+        return any(p.requires_grad for p in model.parameters())
+    return bool(trainable)
+
+
+def model_name(model: nn.Module) -> str:
+    return str(getattr(model, "name", None) or type(model).__name__)
+
+
+def model_loss(model: nn.Module, predicted: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+    loss = getattr(model, "loss", None)
+    return loss(predicted, targets) if callable(loss) else F.mse_loss(predicted, targets)
+
+
+def build_forecaster(config: dict[str, Any], normalized_width: int) -> tuple[nn.Module, int]:
+    """The model a config describes, and the ``input_size`` it was given.
+
+    The space is read from the ``_target_`` before building (a class attribute, or an
+    attribute of a factory function), so that ``input_size`` can be that space's width.
+    """
+    target = config.get("_target_")
+    if not target:
+        raise ConfigError("model._target_ is not set: name the forecaster's class or factory")
+    try:
+        factory = get_object(str(target))
+    except Exception as error:  # ImportError, AttributeError, ... from the user's path
+        raise ConfigError(
+            f"model._target_={target}: cannot import it ({type(error).__name__}: {error}); "
+            "is its module on PYTHONPATH?"
+        ) from None
+    input_size = input_size_for(space_of(factory), normalized_width)
+    try:
+        model = instantiate(config, input_size=input_size, _convert_="all")
+    except InstantiationException as error:
+        cause = error.__cause__
+        if isinstance(cause, ConfigError):
+            raise cause from None
+        if isinstance(cause, (TypeError, ValueError)):  # a wrong or missing argument
+            raise ConfigError(f"model={target}: {cause}") from None
+        raise
+    if not isinstance(model, nn.Module):
+        raise ConfigError(
+            f"model._target_={target} built a {type(model).__name__}, not an nn.Module"
+        )
+    space_of(model)
+    return model, input_size
