@@ -171,11 +171,12 @@ def time_lightning(width: int, hidden: int, batch: int, steps: int, precision: s
     normalization = {"mean": [0.0] * 99, "std": [1.0] * 99, "dims_to_use": list(range(width))}
     module = MotionForecaster(
         model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": hidden},
-        input_size=width,
+        data_width=width,
         normalization=normalization,
         actions=["walking"],
         one_hot=False,
         log_strip=False,
+        optim={"optimizer": {"_target_": "torch.optim.SGD", "_partial_": True, "lr": 0.005}},
     )
     clock = Clock()
     trainer = L.Trainer(
@@ -218,6 +219,11 @@ def main() -> None:
     variants: list[tuple[str, nn.Module, torch.dtype | None]] = [
         ("plain loop (nn.GRUCell), fp32", PlainSeq2Seq(width, hidden), None),
         ("motionlab Seq2SeqGRU, fp32", Seq2SeqGRU(width, hidden), None),
+        (
+            "motionlab Seq2SeqGRU impl=reference, fp32",
+            Seq2SeqGRU(width, hidden, impl="reference"),
+            None,
+        ),
         ("motionlab Seq2SeqGRU, bf16 autocast", Seq2SeqGRU(width, hidden), bf16),
     ]
     if args.compile:
