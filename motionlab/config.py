@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import sys
 from collections.abc import Callable
 from functools import wraps
@@ -51,7 +52,8 @@ def data_from_config(cfg: DictConfig, **overrides: Any) -> MotionData:
 
 
 def friendly_errors(task: Callable[..., Any]) -> Callable[..., Any]:
-    """Turn problems with the user's input into one clear line and exit status 2."""
+    """Turn problems with the user's input into one clear line and exit status 2, and
+    take back the run folder Hydra made for the run if nothing but its own logs is in it."""
 
     @wraps(task)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
@@ -59,6 +61,23 @@ def friendly_errors(task: Callable[..., Any]) -> Callable[..., Any]:
             return task(*args, **kwargs)
         except (DataError, ConfigError) as err:
             print(f"error: {err}", file=sys.stderr)
+            _remove_empty_run_folder()
             raise SystemExit(2) from None
 
     return wrapper
+
+
+def _remove_empty_run_folder() -> None:
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        folder = Path(HydraConfig.get().runtime.output_dir)
+    except (ImportError, ValueError):
+        return
+    only_hydra = all(p.name == ".hydra" or p.suffix == ".log" for p in folder.iterdir())
+    if folder.is_dir() and only_hydra:
+        shutil.rmtree(folder, ignore_errors=True)
+        for parent in list(folder.parents)[:3]:  # e.g. the date folder, if now empty
+            if parent == Path.cwd() or not parent.is_dir() or any(parent.iterdir()):
+                break
+            parent.rmdir()

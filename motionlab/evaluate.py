@@ -22,11 +22,11 @@ from torch import nn
 
 from motionlab.config import data_from_config, friendly_errors
 from motionlab.data import MotionData
-from motionlab.errors import ConfigError
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.lit import MotionForecaster
 from motionlab.models.contract import build_forecaster, model_name
+from motionlab.validate import EVALUATE_RULES, check, check_checkpoint
 
 
 @dataclass
@@ -70,6 +70,7 @@ def load_forecaster(cfg: DictConfig) -> EvaluationTarget:
 
 def evaluate(cfg: DictConfig) -> dict[str, Any]:
     """Evaluate what ``cfg`` names on the protocol; return the results."""
+    check(cfg, EVALUATE_RULES)
     forecaster = load_forecaster(cfg)
     results = evaluate_model(
         forecaster.model, forecaster.data, horizon_ms=int(cfg.horizon_ms), name=forecaster.name
@@ -81,18 +82,8 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
 
 def load_checkpoint(path: str, device: str) -> MotionForecaster:
     """A training checkpoint as its LightningModule, in evaluation mode."""
-    if not Path(path).is_file():
-        raise ConfigError(f"ckpt={path}: no such checkpoint file")
-    try:
-        return MotionForecaster.load_from_checkpoint(path, map_location=device).eval()
-    except ConfigError:
-        raise
-    except Exception as error:  # truncated, not a zip, not ours, written by other code...
-        first = str(error).strip().splitlines()[0] if str(error).strip() else ""
-        raise ConfigError(
-            f"ckpt={path}: not a readable motionlab checkpoint ({type(error).__name__}: "
-            f"{first[:200]}); point ckpt= at a .ckpt that motionlab.train wrote"
-        ) from None
+    check_checkpoint("ckpt", path)
+    return MotionForecaster.load_from_checkpoint(path, map_location=device).eval()
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")

@@ -131,7 +131,7 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
     ]
     csv_rows = [["table", "row", "action", "ms", "ours", "ours_std", "runs", "paper", "diff"]]
     for table, (rows, actions) in table_layout().items():
-        extra = [r for r in our_rows if r not in rows and table == "Table 1"]
+        extra = [r for r in our_rows if r not in rows]
         for action in actions:
             lines += [f"## {table} — {action}", ""]
             header = [

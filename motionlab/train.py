@@ -34,6 +34,7 @@ from motionlab.jobs import job_name
 from motionlab.lit import MotionForecaster
 from motionlab.models.contract import is_trainable
 from motionlab.provenance import git_commit, provenance
+from motionlab.validate import TRAIN_RULES, check, check_checkpoint
 
 
 def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
@@ -67,13 +68,16 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     results (a sweep run again into the same ``hydra.sweep.dir``) is not run again; one
     that holds ``checkpoints/last.ckpt`` continues from it exactly.
     """
+    check(cfg, TRAIN_RULES)
+    if cfg.ckpt_path:
+        check_checkpoint("ckpt_path", to_absolute_path(str(cfg.ckpt_path)))
     started, code = datetime.now(timezone.utc), git_commit()
     run_dir = Path(str(cfg.paths.run_dir))
     finished = run_dir / "results.json"
     if finished.exists():
         print(f"{finished} exists: this job has finished, nothing to do")
         return json.loads(finished.read_text())
-    L.seed_everything(int(cfg.seed), workers=True)
+    L.seed_everything(int(cfg.seed), workers=True, verbose=False)
     datamodule, module = build(cfg)
     if not is_trainable(module.model):
         results = evaluate_model(

@@ -27,6 +27,7 @@ from motionlab.evaluation.protocol import to_euler
 from motionlab.evaluation.runner import euler_forecaster
 from motionlab.models.contract import model_name
 from motionlab.plots import save_animation, save_strip
+from motionlab.validate import EVALUATE_RULES, check
 
 
 @torch.no_grad()
@@ -57,6 +58,7 @@ def forecast_positions(model, data: MotionData, action: str, window: int, horizo
 @hydra.main(version_base="1.3", config_path="../conf", config_name="visualize")
 @friendly_errors
 def main(cfg: DictConfig) -> None:
+    check(cfg, EVALUATE_RULES)
     forecaster = load_forecaster(cfg)
     observed, truth, predicted = forecast_positions(
         forecaster.model, forecaster.data, str(cfg.action), int(cfg.window), int(cfg.horizon_ms)

@@ -48,11 +48,12 @@ checkpoint of a model defined outside motionlab loads wherever its module is imp
 
 from __future__ import annotations
 
+import importlib
 from typing import Any, ClassVar, Literal
 
 import torch
 from hydra.errors import InstantiationException
-from hydra.utils import get_object, instantiate
+from hydra.utils import instantiate
 from torch import nn
 from torch.nn import functional as F
 
@@ -117,6 +118,22 @@ def model_loss(model: nn.Module, predicted: torch.Tensor, targets: torch.Tensor)
     return loss(predicted, targets) if callable(loss) else F.mse_loss(predicted, targets)
 
 
+def _locate(path: str) -> Any:
+    """The object a dotted path names: the longest importable module, then attributes."""
+    parts = path.split(".")
+    for split in range(len(parts) - 1, 0, -1):
+        try:
+            found = importlib.import_module(".".join(parts[:split]))
+        except ModuleNotFoundError as error:
+            if error.name and not ".".join(parts[:split]).startswith(error.name):
+                raise  # the module exists but imports something missing
+            continue
+        for attribute in parts[split:]:
+            found = getattr(found, attribute)
+        return found
+    raise ImportError(f"no module named {parts[0]!r}")
+
+
 def build_forecaster(config: dict[str, Any], normalized_width: int) -> tuple[nn.Module, int]:
     """The model a config describes, and the ``input_size`` it was given.
 
@@ -127,8 +144,8 @@ def build_forecaster(config: dict[str, Any], normalized_width: int) -> tuple[nn.
     if not target:
         raise ConfigError("model._target_ is not set: name the forecaster's class or factory")
     try:
-        factory = get_object(str(target))
-    except Exception as error:  # ImportError, AttributeError, ... from the user's path
+        factory = _locate(str(target))
+    except (ImportError, AttributeError) as error:
         raise ConfigError(
             f"model._target_={target}: cannot import it ({type(error).__name__}: {error}); "
             "is its module on PYTHONPATH?"

@@ -1,0 +1,90 @@
+"""Checks of the configuration values every command reads, before any work is done.
+
+A bad value stops a command with one line naming the key, the value and what is allowed
+(``motionlab.config.friendly_errors`` prints it), instead of a traceback from deep inside
+Lightning or torch minutes later.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from numbers import Real
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from motionlab.data.h36m import FRAME_MS
+from motionlab.data.windows import MAX_FUTURE_FRAMES
+from motionlab.errors import ConfigError
+
+PRECISIONS = ("32-true", "32", "bf16-mixed", "bf16-true", "16-mixed", "16-true", "64-true")
+
+Rule = tuple[str, Callable[[Any], bool], str]
+
+
+def _whole(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _positive_whole(value: Any) -> bool:
+    return _whole(value) and value > 0
+
+
+def _positive_number(value: Any) -> bool:
+    return isinstance(value, Real) and not isinstance(value, bool) and value > 0
+
+
+def _horizon(value: Any) -> bool:
+    return (
+        _positive_whole(value) and value % FRAME_MS == 0 and value // FRAME_MS <= MAX_FUTURE_FRAMES
+    )
+
+
+HORIZON = f"a multiple of {FRAME_MS} ms from {FRAME_MS} to {FRAME_MS * MAX_FUTURE_FRAMES}"
+
+TRAIN_RULES: list[Rule] = [
+    ("optim.lr", _positive_number, "a positive number, e.g. optim.lr=0.005"),
+    ("trainer.max_steps", _positive_whole, "a positive whole number of steps, e.g. 10000"),
+    ("trainer.val_check_interval", _positive_whole, "a positive whole number of steps"),
+    ("trainer.precision", lambda v: str(v) in PRECISIONS, "one of " + ", ".join(PRECISIONS)),
+    (
+        "trainer.gradient_clip_val",
+        lambda v: v is None or _positive_number(v),
+        "a positive number or null",
+    ),
+    ("batch_size", _positive_whole, "a positive whole number, e.g. 16"),
+    ("seed", _whole, "a whole number"),
+    ("num_workers", lambda v: _whole(v) and v >= 0, "0 or a positive whole number"),
+    ("eval_horizon_ms", _horizon, HORIZON),
+    ("data.horizon_ms", _horizon, HORIZON),
+]
+
+EVALUATE_RULES: list[Rule] = [("horizon_ms", _horizon, HORIZON)]
+
+
+def check(cfg: DictConfig, rules: Iterable[Rule]) -> None:
+    """Raise :class:`ConfigError` for the first key whose value breaks its rule."""
+    for key, allowed, description in rules:
+        if OmegaConf.select(cfg, key, default="__absent__") == "__absent__":
+            continue
+        value = OmegaConf.select(cfg, key)
+        if not allowed(value):
+            raise ConfigError(f"{key}={value!r} is not allowed: it must be {description}")
+
+
+def check_checkpoint(key: str, path: str) -> None:
+    """A checkpoint to resume from must exist and be one that motionlab.train wrote."""
+    import torch
+
+    if not Path(path).is_file():
+        raise ConfigError(f"{key}={path}: no such checkpoint file")
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=False, mmap=True)
+    except Exception as error:  # truncated, not a zip, not a torch file...
+        raise ConfigError(
+            f"{key}={path}: not a readable checkpoint ({type(error).__name__}); point "
+            f"{key}= at a .ckpt that motionlab.train wrote"
+        ) from None
+    if not isinstance(state, dict) or not {"state_dict", "hyper_parameters"} <= state.keys():
+        raise ConfigError(f"{key}={path}: a torch file, but not a motionlab training checkpoint")
