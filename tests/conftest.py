@@ -10,7 +10,14 @@ import pytest
 from motionlab.data.synthetic import write_synthetic_release
 
 REPO = Path(__file__).resolve().parents[1]
-REAL_DATA = Path(os.environ.get("MOTIONLAB_H36M") or REPO.parent / "shared/data/h3.6m.zip")
+#: Where the commands look (MOTIONLAB_H36M, else the README's data/h3.6m.zip), then the
+#: shared development copy beside the checkout.
+REAL_DATA_PLACES = [
+    *([Path(os.environ["MOTIONLAB_H36M"])] if os.environ.get("MOTIONLAB_H36M") else []),
+    REPO / "data" / "h3.6m.zip",
+    REPO.parent / "shared" / "data" / "h3.6m.zip",
+]
+REAL_DATA = next((p for p in REAL_DATA_PLACES if p.exists()), REAL_DATA_PLACES[0])
 
 
 @pytest.fixture(autouse=True, scope="session")
@@ -39,5 +46,6 @@ def small_release(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.fixture(scope="session")
 def real_data() -> Path:
     if not REAL_DATA.exists():
-        pytest.skip(f"real Human3.6M data not found at {REAL_DATA} (set MOTIONLAB_H36M)")
+        places = ", ".join(str(p) for p in REAL_DATA_PLACES)
+        pytest.skip(f"real Human3.6M data not found at any of {places} (set MOTIONLAB_H36M)")
     return REAL_DATA

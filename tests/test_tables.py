@@ -190,4 +190,8 @@ def test_a_table_sweep_runs_and_reports(tmp_path: Path) -> None:
         "residual_sup_ma/seed0",
     }
     write_report(sweep_dir)
-    assert (sweep_dir / "report.md").read_text().count("Residual (SA)") >= 1
+    walking = next(json.loads(f.read_text()) for f in found if "residual_sa" in str(f))["actions"][
+        "walking"
+    ]
+    ours = " | ".join(f"{walking[str(ms)]:.2f}" for ms in PAPER_MS)
+    assert f"| Residual (SA) | {ours} |" in (sweep_dir / "report.md").read_text()

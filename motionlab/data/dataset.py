@@ -1,4 +1,7 @@
-"""From the release on disk to standardised 25 fps sequences, per DESIGN.md section 1."""
+"""From the release on disk to standardised 25 fps sequences, as the official code does:
+train on subjects 1, 6, 7, 8, 9, 11 and test on 5; keep every second 50 Hz frame;
+standardise with the training frames' per-column mean and std, dropping constant columns;
+append the one-hot action label when asked."""
 
 from __future__ import annotations
 

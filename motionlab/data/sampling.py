@@ -1,4 +1,6 @@
-"""The endless stream of random training windows (DESIGN.md 1.5).
+"""The endless stream of random training windows, drawn as the official code draws them:
+a recording chosen uniformly (not weighted by length), then a start uniformly in
+``[16, frames - window)``.
 
 Batch ``k`` is a pure function of ``(seed, k)``: a resumed run draws exactly the windows
 the uninterrupted run would have drawn, without saving any sampler state, and so does a
