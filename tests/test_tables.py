@@ -195,3 +195,50 @@ def test_a_table_sweep_runs_and_reports(tmp_path: Path) -> None:
     ]
     ours = " | ".join(f"{walking[str(ms)]:.2f}" for ms in PAPER_MS)
     assert f"| Residual (SA) | {ours} |" in (sweep_dir / "report.md").read_text()
+
+
+def test_a_record_is_completed_job_by_job(tmp_path: Path) -> None:
+    """record=DIR keeps each job's results by name; a re-run launches only the jobs the
+    record lacks, ``limit`` at a time."""
+    import os
+    import subprocess
+    import sys
+
+    extra = tmp_path / "conf"
+    (extra / "table").mkdir(parents=True)
+    (extra / "table" / "tiny.yaml").write_text(
+        (CONF / "table" / "table1.yaml").read_text().split("    rows:")[0]
+        + "    rows: {residual_sa: [walking, eating]}\n"
+    )
+    record = tmp_path / "record"
+
+    def sweep() -> set[str]:
+        done = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "motionlab.train",
+                f"hydra.searchpath=[file://{extra}]",
+                "+table=tiny",
+                "hydra.sweeper.limit=1",
+                f"record={record}",
+                f"hydra.sweep.dir={tmp_path / 'sweep'}",
+                "data.synthetic=true",
+                "model.hidden_size=8",
+                "trainer.max_steps=2",
+                "trainer.enable_progress_bar=false",
+                "eval_horizon_ms=400",
+            ],
+            capture_output=True,
+            text=True,
+            timeout=600,
+            env={**os.environ, "PYTHONWARNINGS": "ignore"},
+        )
+        assert done.returncode == 0, done.stderr[-3000:]
+        return {str(f.parent.relative_to(record)) for f in record.rglob("results.json")}
+
+    assert sweep() == {"residual_sa/walking/seed0"}
+    assert sweep() == {"residual_sa/walking/seed0", "residual_sa/eating/seed0"}
+    launched_before = len(list((tmp_path / "sweep").rglob("results.json")))
+    assert sweep() == {"residual_sa/walking/seed0", "residual_sa/eating/seed0"}
+    assert len(list((tmp_path / "sweep").rglob("results.json"))) == launched_before == 2

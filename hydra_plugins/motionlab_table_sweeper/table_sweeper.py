@@ -36,6 +36,8 @@ class TableSweeperConf:
     )
     #: restrict single-action rows to these actions (e.g. [walking] for a quick check)
     only_actions: list[str] | None = None
+    #: launch at most this many jobs (after skipping recorded ones); null: all
+    limit: int | None = None
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="table", node=TableSweeperConf)
@@ -79,8 +81,10 @@ class TableSweeper(BasicSweeper):
         seeds: int = 1,
         unseeded: list[str] | None = None,
         only_actions: list[str] | None = None,
+        limit: int | None = None,
     ) -> None:
         super().__init__(max_batch_size=max_batch_size, params=params)
+        self.limit = limit
         self.jobs = table_jobs(
             dict(rows or {}),
             seeds,
@@ -101,7 +105,7 @@ class TableSweeper(BasicSweeper):
         ]
         if not combined:
             raise HydraException("the table has no jobs: check hydra.sweeper.rows/only_actions")
-        combined = self._unrecorded(combined)
+        combined = self._unrecorded(combined)[: self.limit]
         if not combined:
             return []
         size = len(combined) if max_batch_size in (None, -1) else max_batch_size
