@@ -2,6 +2,7 @@
 
     python -m motionlab.report outputs/multirun/<date>/<time>      # a sweep
     python -m motionlab.report outputs                              # everything run so far
+    python -m motionlab.report results --markdown RESULTS.md        # the committed record
 
 Writes report.md, report.csv and figure3.png (error vs time) into the folder (or --out)
 and prints the tables. Several seeds of a row give mean +- std; a row or action that was
@@ -14,13 +15,14 @@ import argparse
 import csv
 import json
 import logging
+import os
 import statistics
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from motionlab.data.h36m import ACTIONS
+from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
 from motionlab.plots import plot_error_curves
 from motionlab.reference import PAPER_MS, published, table_layout
 
@@ -65,6 +67,7 @@ def find_results(folder: Path) -> list[dict[str, Any]]:
             log.warning("skipping %s: %s", file, err)
             continue
         results["_file"] = str(file)
+        results["_job"] = str(file.parent.relative_to(folder)) if file.parent != folder else "."
         found.append(results)
     return found
 
@@ -115,6 +118,75 @@ def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
     """The markdown report and the CSV rows (long format)."""
     cells = gather(runs)
     return _tables(cells, len(runs))
+
+
+#: Differences from a published cell larger than this are listed with their likely causes.
+NOTABLE = 0.05
+PAPER_STEPS = 100_000
+
+
+def _run_row(results: dict[str, Any]) -> str:
+    return results.get("row") or ROW_OF_MODEL.get(results["model"], results["model"])
+
+
+def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> list[str]:
+    """Every cell further than ``NOTABLE`` from the paper, with what the runs show about
+    it: fewer steps than the paper's, a partial release, the known Table 2 discrepancy."""
+    steps: dict[str, set[int]] = defaultdict(set)
+    absent_training: dict[str, int] = {}
+    for results in runs:
+        if results.get("step"):  # a trained run: its steps and training data matter
+            row = _run_row(results)
+            steps[row].add(int(results["step"]))
+            absent = [
+                r for r in results.get("missing_recordings", []) if f"S{TEST_SUBJECT}/" not in r
+            ]
+            if absent:
+                absent_training[row] = max(absent_training.get(row, 0), len(absent))
+    far: dict[tuple[str, str, str], list[str]] = defaultdict(list)
+    for table, row, action, ms, *_, diff in csv_rows[1:]:
+        if diff and abs(float(diff)) > NOTABLE:
+            far[(table, row, action)].append(f"{ms} ms {float(diff):+.2f}")
+    lines = [f"## Cells more than {NOTABLE} from the paper", ""]
+    if not far:
+        return [*lines, "None.", ""]
+    for (table, row, action), cells in far.items():
+        causes = []
+        short = sorted(s for s in steps.get(row, ()) if s < PAPER_STEPS)
+        if short:
+            causes.append(
+                f"trained {', '.join(map(str, short))} of the paper's {PAPER_STEPS} steps"
+            )
+        if row in absent_training:
+            causes.append(f"trained without {absent_training[row]} absent training recordings")
+        if table == "Table 2" and row == "Zero-velocity":
+            causes.append("the paper's Table 2 zero-velocity row is not the protocol's output")
+        reason = "; ".join(causes) if causes else "no cause the runs show"
+        lines.append(f"- {table}, {row}, {action}: {', '.join(cells)} ({reason})")
+    return [*lines, ""]
+
+
+def runs_section(runs: list[dict[str, Any]]) -> list[str]:
+    """How each run was made: job, row, steps, precision, device, commit, wall time."""
+    header = ["job", "row", "trained on", "seed", "steps", "precision", "device", "commit", "min"]
+    lines = ["## Runs", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for results in runs:
+        made = results.get("provenance", {})
+        commit = (made.get("commit") or "")[:7] + ("+dirty" if made.get("dirty") else "")
+        trained_on = results.get("trained_on", "all")
+        cells = [
+            results.get("_job", ""),
+            _run_row(results),
+            trained_on if isinstance(trained_on, str) else ", ".join(trained_on),
+            str(results.get("seed", "")),
+            str(results.get("step", "")),
+            str(made.get("precision") or ""),
+            str(made.get("device", "")),
+            commit,
+            f"{made['wall_s'] / 60:.1f}" if "wall_s" in made else "",
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
+    return [*lines, ""]
 
 
 def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[list[str]]]:
@@ -197,7 +269,11 @@ def curves_by_row(cells: dict[tuple[str, str], Cell]) -> dict[str, dict[str, lis
     return curves
 
 
-def write_report(folder: Path, out: Path | None = None) -> list[Path]:
+def write_report(
+    folder: Path, out: Path | None = None, markdown_path: Path | None = None
+) -> list[Path]:
+    """report.md (or ``markdown_path``), report.csv and figure3.png of every run below
+    ``folder``; a ``notes.md`` in ``folder`` is included as the report's prose."""
     runs = find_results(folder)
     if not runs:
         raise SystemExit(
@@ -205,29 +281,43 @@ def write_report(folder: Path, out: Path | None = None) -> list[Path]:
         )
     out = out or folder
     out.mkdir(parents=True, exist_ok=True)
+    markdown_path = markdown_path or out / "report.md"
     cells = gather(runs)
     markdown, csv_rows = _tables(cells, len(runs))
-    print(markdown)
-    (out / "report.md").write_text(markdown + "\n")
-    with (out / "report.csv").open("w", newline="") as handle:
-        csv.writer(handle).writerows(csv_rows)
     figure = plot_error_curves(
         curves_by_row(cells),
         FIGURE_ACTIONS,
         out / "figure3.png",
         title="Error vs time (Figure 3 layout)",
     )
-    return [out / "report.md", out / "report.csv", figure]
+    figure_link = os.path.relpath(figure, markdown_path.parent)
+    notes = folder / "notes.md"
+    extra = [
+        *differences_section(runs, csv_rows),
+        *([notes.read_text().rstrip(), ""] if notes.is_file() else []),
+        f"![Error vs time, Figure 3's actions]({Path(figure_link).as_posix()})",
+        "",
+        *runs_section(runs),
+    ]
+    markdown = markdown.rstrip("\n") + "\n\n" + "\n".join(extra)
+    print(markdown)
+    markdown_path.write_text(markdown.rstrip("\n") + "\n")
+    with (out / "report.csv").open("w", newline="") as handle:
+        csv.writer(handle).writerows(csv_rows)
+    return [markdown_path, out / "report.csv", figure]
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folder", type=Path, help="a run or multirun folder (searched recursively)")
     parser.add_argument("--out", type=Path, default=None, help="where to write (default: folder)")
+    parser.add_argument(
+        "--markdown", type=Path, default=None, help="the markdown file (default: OUT/report.md)"
+    )
     args = parser.parse_args(argv)
     if not args.folder.is_dir():
         raise SystemExit(f"error: {args.folder}: no such folder")
-    files = write_report(args.folder, args.out)
+    files = write_report(args.folder, args.out, args.markdown)
     print("wrote " + ", ".join(map(str, files)))
 
 
