@@ -17,6 +17,7 @@ defaults:
   - trainer: default
   - logger: tensorboard
   - callbacks: default
+  - eval: default
   - paths: default
   - hydra: default
   - optional experiment: null

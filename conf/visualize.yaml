@@ -4,6 +4,7 @@ defaults:
   - _self_
   - data: multi_action
   - model: zero_velocity
+  - eval: default
   - paths: default
   - hydra: default
 

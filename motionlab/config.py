@@ -16,6 +16,7 @@ from motionlab.data import DataError, MotionData, load_motion_data
 from motionlab.data.cache import default_cache_dir
 from motionlab.data.synthetic import ensure_synthetic_release
 from motionlab.errors import ConfigError
+from motionlab.evaluation.intervals import Bootstrap
 
 #: Bump when the generator changes, so cached synthetic releases are regenerated.
 SYNTHETIC_VERSION = "v1"
@@ -49,6 +50,21 @@ def data_from_config(cfg: DictConfig, **overrides: Any) -> MotionData:
     """Load the data a ``data=...`` group describes; ``overrides`` (e.g. a checkpoint's
     actions, one_hot, normalization, with_train=False) win over the group."""
     return load_motion_data(**{**data_arguments(cfg), **overrides})
+
+
+def eval_arguments(cfg: DictConfig) -> dict[str, Any]:
+    """What an ``eval`` group tells :func:`motionlab.evaluation.runner.evaluate_model`."""
+    protocol = cfg.protocol
+    protocols = [protocol] if isinstance(protocol, str) else [str(p) for p in protocol]
+    return {
+        "protocols": protocols,
+        "stride": int(cfg.stride),
+        "bootstrap": Bootstrap(
+            resamples=int(cfg.bootstrap.resamples),
+            seed=int(cfg.bootstrap.seed),
+            level=float(cfg.bootstrap.level),
+        ),
+    }
 
 
 def friendly_errors(task: Callable[..., Any]) -> Callable[..., Any]:

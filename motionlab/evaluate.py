@@ -20,7 +20,7 @@ from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 from torch import nn
 
-from motionlab.config import data_from_config, friendly_errors
+from motionlab.config import data_from_config, eval_arguments, friendly_errors
 from motionlab.data import MotionData
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
@@ -73,7 +73,11 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     check(cfg, EVALUATE_RULES)
     forecaster = load_forecaster(cfg)
     results = evaluate_model(
-        forecaster.model, forecaster.data, horizon_ms=int(cfg.horizon_ms), name=forecaster.name
+        forecaster.model,
+        forecaster.data,
+        horizon_ms=int(cfg.horizon_ms),
+        name=forecaster.name,
+        **eval_arguments(cfg.eval),
     )
     results["row"], results["trained_on"] = forecaster.row, forecaster.trained_on
     results["config"] = OmegaConf.to_container(cfg, resolve=True)

@@ -26,7 +26,7 @@ from hydra.utils import instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.checkpoint_io import AtomicCheckpointIO
-from motionlab.config import actions_of, data_arguments, friendly_errors
+from motionlab.config import actions_of, data_arguments, eval_arguments, friendly_errors
 from motionlab.datamodule import MotionDataModule
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
@@ -81,7 +81,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     datamodule, module = build(cfg)
     if not is_trainable(module.model):
         results = evaluate_model(
-            module.model, datamodule.load(), horizon_ms=int(cfg.eval_horizon_ms)
+            module.model,
+            datamodule.load(),
+            horizon_ms=int(cfg.eval_horizon_ms),
+            **eval_arguments(cfg.eval),
         )
         results["provenance"] = provenance("cpu", None, started, code)
         return _describe(results, cfg, step=0, checkpoint=None)
@@ -99,7 +102,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         ckpt_path = str(interrupted)
     trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path)
     results = evaluate_model(
-        module.model.to(module.device), datamodule.load(), horizon_ms=int(cfg.eval_horizon_ms)
+        module.model.to(module.device),
+        datamodule.load(),
+        horizon_ms=int(cfg.eval_horizon_ms),
+        **eval_arguments(cfg.eval),
     )
     results["provenance"] = provenance(
         module.device, str(trainer.precision), started, code, resumed_from=ckpt_path

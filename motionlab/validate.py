@@ -15,7 +15,7 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.data.h36m import FRAME_MS
-from motionlab.data.windows import MAX_FUTURE_FRAMES
+from motionlab.data.windows import MAX_FUTURE_FRAMES, PROTOCOLS
 from motionlab.errors import ConfigError
 
 PRECISIONS = ("32-true", "32", "bf16-mixed", "bf16-true", "16-mixed", "16-true", "64-true")
@@ -60,7 +60,21 @@ TRAIN_RULES: list[Rule] = [
     ("data.horizon_ms", _horizon, HORIZON),
 ]
 
-EVALUATE_RULES: list[Rule] = [("horizon_ms", _horizon, HORIZON)]
+
+def _protocols(value: Any) -> bool:
+    names = [value] if isinstance(value, str) else list(value or [])
+    return bool(names) and all(name in PROTOCOLS for name in names)
+
+
+EVAL_RULES: list[Rule] = [
+    ("eval.protocol", _protocols, "one of " + ", ".join(PROTOCOLS) + ", or a list of them"),
+    ("eval.stride", _positive_whole, "a positive whole number of frames"),
+    ("eval.bootstrap.resamples", _positive_whole, "a positive whole number, e.g. 1000"),
+    ("eval.bootstrap.seed", _whole, "a whole number"),
+    ("eval.bootstrap.level", lambda v: _positive_number(v) and v < 1, "between 0 and 1"),
+]
+TRAIN_RULES += EVAL_RULES
+EVALUATE_RULES: list[Rule] = [("horizon_ms", _horizon, HORIZON), *EVAL_RULES]
 
 
 def check(cfg: DictConfig, rules: Iterable[Rule]) -> None:

@@ -75,9 +75,12 @@ def test_cli_writes_table_json_and_csv(tmp_path: Path) -> None:
     assert results["missing_recordings"] == ["S5/waiting_1.txt"]
     assert set(results["actions"]["walking"]) == {"80", "160", "320", "400"}
     rows = list(csv.reader((json_file.parent / "results.csv").open()))
-    assert rows[0] == ["model", "metric", "action", "80", "160", "320", "400"]
-    assert ["zero_velocity", "euler", "waiting", "", "", "", ""] in rows
-    assert rows[-1][2] == "average"
+    assert rows[0] == ["model", "protocol", "metric", "action", "bound", "80", "160", "320", "400"]
+    assert ["zero_velocity", "srnn8", "euler", "waiting", "mean", "", "", "", ""] in rows
+    walking = {r[4]: [float(v) for v in r[5:]] for r in rows if r[2:4] == ["euler", "walking"]}
+    walking = {b: walking[b] for b in ("low", "mean", "high")}
+    assert walking["mean"] == pytest.approx([results["actions"]["walking"][m] for m in rows[0][5:]])
+    assert all(lo <= mean <= hi for lo, mean, hi in zip(*walking.values(), strict=True))
 
 
 def test_cli_missing_data_is_one_clear_line(tmp_path: Path) -> None:

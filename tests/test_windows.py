@@ -40,3 +40,43 @@ def test_windows_are_cut_from_alternating_subactions() -> None:
     for k, (subaction, start) in enumerate(srnn_window_starts(900, 700)):
         source = seq1 if subaction == 1 else seq2
         assert np.array_equal(windows[k], source[start : start + 75])
+
+
+def test_random256_continues_the_official_draw() -> None:
+    """Later work's 256 windows: 128 (subaction 1, subaction 2) pairs from the same fresh
+    generator, so the first 8 are exactly the official windows."""
+    from motionlab.data.windows import protocol_window_starts
+
+    many = protocol_window_starts("random256", 1300, 1100, 25)
+    assert len(many) == 256 and many[:8] == srnn_window_starts(1300, 1100)
+    assert [k for k, _ in many] == [1, 2] * 128
+    rng = np.random.RandomState(1234567890)
+    expected = []
+    for _ in range(128):
+        expected += [(1, rng.randint(16, 1300 - 150)), (2, rng.randint(16, 1100 - 150))]
+    assert many == expected
+
+
+@pytest.mark.parametrize(("stride", "frames"), [(10, 25), (1, 10), (7, 25)])
+def test_all_takes_every_window_at_the_stride(stride: int, frames: int) -> None:
+    from motionlab.data.windows import protocol_window_starts
+
+    starts = protocol_window_starts("all", 300, 251, frames, stride)
+    for subaction, length in ((1, 300), (2, 251)):
+        mine = [s for k, s in starts if k == subaction]
+        last = length - 50 - frames  # the last start whose whole horizon is recorded
+        assert mine[0] == 0 and mine == list(range(0, last + 1, stride))
+        assert len(mine) == last // stride + 1
+
+
+def test_protocol_windows_are_cut_where_their_starts_say() -> None:
+    seq1 = np.arange(300, dtype=np.float32)[:, None].repeat(3, 1)
+    seq2 = -np.arange(251, dtype=np.float32)[:, None].repeat(3, 1)
+    from motionlab.data.windows import protocol_window_starts
+
+    windows = cut_test_windows(seq1, seq2, 25, "all", 10)
+    for window, (subaction, start) in zip(
+        windows, protocol_window_starts("all", 300, 251, 25, 10), strict=True
+    ):
+        sign = 1 if subaction == 1 else -1
+        assert np.array_equal(window[:, 0], sign * np.arange(start, start + 75))

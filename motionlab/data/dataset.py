@@ -23,7 +23,7 @@ from motionlab.data.h36m import (
 from motionlab.data.normalization import Normalization
 from motionlab.data.reader import DataError
 from motionlab.data.release import Recordings, load_recordings
-from motionlab.data.windows import cut_test_windows
+from motionlab.data.windows import ALL_STRIDE, cut_test_windows, protocol_window_starts
 
 
 @dataclass
@@ -60,12 +60,25 @@ class MotionData:
     def missing_actions(self) -> tuple[str, ...]:
         return tuple(a for a in self.actions if a not in self.evaluable_actions)
 
-    def test_windows(self, action: str, future_frames: int) -> np.ndarray:
-        """The 8 official windows of an action: (8, 50 + future_frames, width) float32."""
-        return cut_test_windows(
+    def test_windows(
+        self, action: str, future_frames: int, protocol: str = "srnn8", stride: int = ALL_STRIDE
+    ) -> np.ndarray:
+        """An action's test windows under ``protocol`` (the official 8 by default):
+        (windows, 50 + future_frames, width) float32."""
+        first, second = self._test_pair(action)
+        return cut_test_windows(first, second, future_frames, protocol, stride)
+
+    def test_window_starts(
+        self, action: str, future_frames: int, protocol: str = "srnn8", stride: int = ALL_STRIDE
+    ) -> list[tuple[int, int]]:
+        """(subaction, first 25 fps frame) of each window of :meth:`test_windows`."""
+        first, second = self._test_pair(action)
+        return protocol_window_starts(protocol, len(first), len(second), future_frames, stride)
+
+    def _test_pair(self, action: str) -> tuple[np.ndarray, np.ndarray]:
+        return (
             self.test[SequenceId(TEST_SUBJECT, action, 1)],
             self.test[SequenceId(TEST_SUBJECT, action, 2)],
-            future_frames,
         )
 
 

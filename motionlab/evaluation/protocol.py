@@ -17,8 +17,6 @@ REPORT_MS: tuple[int, ...] = (80, 160, 320, 400, 560, 1000)
 #: A ground-truth column that moves less than this over the evaluated frames is skipped.
 MIN_GT_STD = 1e-4
 
-PROTOCOL_NAME = "srnn-8-windows-euler"
-
 
 def frame_of_ms(ms: int) -> int:
     """Index of the predicted frame that lies ``ms`` after the last observed one."""
@@ -62,6 +60,7 @@ def window_errors(
     windows: Mapping[str, torch.Tensor],
     normalization: Normalization,
     source_frames: int = 50,
+    chunk: int = 2048,
 ) -> dict[str, dict[str, torch.Tensor]]:
     """Each window's error per predicted frame: {metric: {action: (windows, T)}}.
 
@@ -73,11 +72,12 @@ def window_errors(
     errors: dict[str, dict[str, torch.Tensor]] = {metric: {} for metric in METRICS}
     if not windows:
         return errors
-    # one forecast for every action's windows together: the model reads its weights once
+    # one forecast for every action's windows together (the model reads its weights once
+    # per step), in chunks of at most ``chunk`` windows to bound memory
     actions = list(windows)
     stacked = torch.cat([windows[a] for a in actions])
     observed, future = stacked[:, :source_frames], stacked[:, source_frames:]
-    predicted = forecast_euler(observed, future.shape[1])
+    predicted = torch.cat([forecast_euler(part, future.shape[1]) for part in observed.split(chunk)])
     target = to_euler(future, normalization)
     sizes = [len(windows[a]) for a in actions]
     pairs = zip(actions, predicted.split(sizes), target.split(sizes), strict=True)

@@ -14,12 +14,39 @@ SHOWN = {"euler": ("Euler-angle error", "5.2f"), "mm": ("3D joint position error
 
 
 def format_tables(results: dict[str, Any]) -> str:
-    """Every metric's table, one after the other."""
+    """Every protocol's tables (every metric's, one after the other)."""
     return "\n\n".join(
-        format_table(results, metric)
+        format_table({**results, **scored}, metric)
+        for scored in protocol_views(results)
         for metric, suffix in METRICS.items()
-        if "actions" + suffix in results
+        if "actions" + suffix in scored
     )
+
+
+def protocol_views(results: dict[str, Any]) -> list[dict[str, Any]]:
+    """Each protocol's part of a results file; a file from before protocols were added
+    holds one, the official protocol's, at its top level."""
+    return list(results.get("protocols", {}).values()) or [results]
+
+
+def compact_json(value: Any, indent: int = 2, depth: int = 0) -> str:
+    """JSON with objects indented and lists of numbers (or of lists of numbers, e.g.
+    each window's errors) on one line each: readable, and a tenth of ``indent=2``'s size."""
+    pad, inner = " " * indent * depth, " " * indent * (depth + 1)
+    if isinstance(value, dict) and value:
+        items = [
+            f"{inner}{json.dumps(str(k))}: {compact_json(v, indent, depth + 1)}"
+            for k, v in value.items()
+        ]
+        return "{\n" + ",\n".join(items) + "\n" + pad + "}"
+    if isinstance(value, list) and value and not _numeric(value):
+        items = [f"{inner}{compact_json(v, indent, depth + 1)}" for v in value]
+        return "[\n" + ",\n".join(items) + "\n" + pad + "]"
+    return json.dumps(value, separators=(", ", ": "))
+
+
+def _numeric(values: list) -> bool:
+    return all(isinstance(v, (int, float)) or (isinstance(v, list) and _numeric(v)) for v in values)
 
 
 def format_table(results: dict[str, Any], metric: str = "euler") -> str:
@@ -29,8 +56,10 @@ def format_table(results: dict[str, Any], metric: str = "euler") -> str:
     rows = results["actions" + suffix]
     width = max([len(a) for a in [*rows, *results["missing_actions"], "average (15)"]])
     header = f"{'ms':<{width}} | " + " | ".join(f"{m:>5}" for m in ms)
+    windows = results["protocol"].get("windows")
+    count = f", {sum(windows.values())} windows" if isinstance(windows, dict) else ""
     lines = [
-        f"{results['model']}: {title} ({results['protocol']['name']})",
+        f"{results['model']}: {title} ({results['protocol']['name']}{count})",
         header,
         "-" * len(header),
     ]
@@ -55,26 +84,32 @@ def write_results(results: dict[str, Any], folder: str | Path) -> list[Path]:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     json_file = folder / "results.json"
-    json_file.write_text(json.dumps(results, indent=2) + "\n")
+    json_file.write_text(compact_json(results) + "\n")
     csv_file = folder / "results.csv"
     ms = results["ms"]
     with csv_file.open("w", newline="") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["model", "metric", "action", *ms])
-        for metric, suffix in METRICS.items():
-            if "actions" + suffix not in results:
-                continue
-            for action, values in results["actions" + suffix].items():
-                writer.writerow(
-                    [results["model"], metric, action, *(f"{values[str(m)]:.6f}" for m in ms)]
-                )
-            for action in results["missing_actions"]:
-                writer.writerow([results["model"], metric, action, *([""] * len(ms))])
-            average = results["average" + suffix]
-            if average:
-                writer.writerow(
-                    [results["model"], metric, "average", *(f"{average[str(m)]:.6f}" for m in ms)]
-                )
+        writer.writerow(["model", "protocol", "metric", "action", "bound", *ms])
+        for scored in protocol_views(results):
+            protocol = scored["protocol"]["name"]
+            for metric, suffix in METRICS.items():
+                if "actions" + suffix not in scored:
+                    continue
+                intervals = scored.get("intervals", {}).get(metric, {})
+                rows = {**scored["actions" + suffix]}
+                if scored["average" + suffix]:
+                    rows["average"] = scored["average" + suffix]
+                for action, values in rows.items():
+                    lead = [results["model"], protocol, metric, action]
+                    writer.writerow([*lead, "mean", *(f"{values[str(m)]:.6f}" for m in ms)])
+                    for i, bound in enumerate(("low", "high")):
+                        if action in intervals:
+                            cells = (f"{intervals[action][str(m)][i]:.6f}" for m in ms)
+                            writer.writerow([*lead, bound, *cells])
+                for action in results["missing_actions"]:
+                    writer.writerow(
+                        [results["model"], protocol, metric, action, "mean", *([""] * len(ms))]
+                    )
     return [json_file, csv_file]
 
 

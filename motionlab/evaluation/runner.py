@@ -5,19 +5,21 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 import torch
 from torch import nn
 
 from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import FPS, FRAME_MS, TEST_SUBJECT
 from motionlab.data.normalization import Normalization
-from motionlab.data.windows import NUM_TEST_WINDOWS, SOURCE_FRAMES, SRNN_SEED
+from motionlab.data.windows import ALL_STRIDE, SOURCE_FRAMES, SRNN_SEED
+from motionlab.evaluation.intervals import Bootstrap, average_interval, mean_interval
 from motionlab.evaluation.protocol import (
     METRICS,
     MIN_GT_STD,
-    PROTOCOL_NAME,
     REPORT_MS,
     EulerForecast,
+    frame_of_ms,
     mean_over_windows,
     pick_ms,
     window_errors,
@@ -43,13 +45,14 @@ def euler_forecaster(model: nn.Module, normalization: Normalization) -> EulerFor
     return forecast
 
 
-def protocol_description(future_frames: int) -> dict[str, Any]:
+def protocol_description(
+    protocol: str, future_frames: int, windows: dict[str, int], stride: int
+) -> dict[str, Any]:
     """What exactly was computed, stored beside every number."""
-    return {
-        "name": PROTOCOL_NAME,
+    description: dict[str, Any] = {
+        "name": protocol,
         "subject": TEST_SUBJECT,
-        "windows_per_action": NUM_TEST_WINDOWS,
-        "seed": SRNN_SEED,
+        "windows": windows,
         "fps": FPS,
         "observed_frames": SOURCE_FRAMES,
         "predicted_frames": future_frames,
@@ -58,6 +61,16 @@ def protocol_description(future_frames: int) -> dict[str, Any]:
         "metric_mm": "mean per-joint position error in mm over the 22 moving joints, global "
         "translation and rotation removed",
     }
+    if protocol == "all":
+        description["stride"] = stride
+    else:
+        description["seed"] = SRNN_SEED
+    return description
+
+
+#: What a results file repeats at its top level from its first protocol (the schema of a
+#: single-protocol file).
+TOP_LEVEL = ("protocol", "actions", "average", "actions_mm", "average_mm", "intervals")
 
 
 @torch.no_grad()
@@ -67,47 +80,104 @@ def evaluate_model(
     horizon_ms: int = 1000,
     name: str | None = None,
     ms: Sequence[int] = REPORT_MS,
+    protocols: Sequence[str] = ("srnn8",),
+    stride: int = ALL_STRIDE,
+    bootstrap: Bootstrap | None = None,
 ) -> dict[str, Any]:
     """Evaluate on every action of ``data`` with test recordings; list the others.
 
-    Returns the ``results.json`` structure: per-action errors at the reported ms, the
-    average over the evaluated actions, per-frame curves and the protocol used.
+    Returns the ``results.json`` structure: ``protocols`` maps each protocol to its
+    per-action errors at the reported ms, their average over the evaluated actions, the
+    bootstrap intervals of both, each window's errors at the reported ms and the windows
+    themselves; the first protocol's numbers (and per-frame curves) are repeated at the
+    top level, as in a single-protocol file.
     """
     frames = horizon_ms // FRAME_MS
+    bootstrap = bootstrap or Bootstrap()
     model.eval()
     device = next(iter(model.parameters()), torch.empty(0)).device
-    windows = {
-        action: torch.from_numpy(data.test_windows(action, frames)).to(device)
-        for action in data.evaluable_actions
-    }
-    per_window = window_errors(
-        euler_forecaster(model, data.normalization), windows, data.normalization
-    )
-    curves = mean_over_windows(per_window)
     reported = [m for m in ms if m <= horizon_ms]
+    forecast = euler_forecaster(model, data.normalization)
     results: dict[str, Any] = {
         "model": name or model_name(model),
-        "protocol": protocol_description(frames),
         "source": data.source,
         "ms": reported,
+        "bootstrap": bootstrap.describe(),
+        "protocols": {
+            protocol: score_protocol(
+                forecast, data, protocol, frames, reported, stride, bootstrap, device
+            )
+            for protocol in protocols
+        },
     }
-    for metric, suffix in METRICS.items():
-        picked = {action: pick_ms(curve, reported) for action, curve in curves[metric].items()}
-        results["actions" + suffix] = {
-            a: {str(m): v for m, v in p.items()} for a, p in picked.items()
-        }
-        results["average" + suffix] = (
-            {str(m): sum(p[m] for p in picked.values()) / len(picked) for m in reported}
-            if picked
-            else {}
-        )
-        results["per_frame" + suffix] = {a: c.tolist() for a, c in curves[metric].items()}
-        # each window's curve, in the protocol's window order, for paired comparisons
-        results["per_window" + suffix] = {
-            a: [[round(float(v), 6) for v in row] for row in e.tolist()]
-            for a, e in per_window[metric].items()
-        }
+    first = results["protocols"][protocols[0]]
+    results.update({key: first[key] for key in TOP_LEVEL})
+    # per-frame curves (for the figures) at the top level only, of the first protocol
+    results.update({key: first[key] for key in ("per_frame", "per_frame_mm")})
+    for scored in results["protocols"].values():
+        for key in ("per_frame", "per_frame_mm"):
+            del scored[key]
     results["evaluated_actions"] = list(data.evaluable_actions)
     results["missing_actions"] = list(data.missing_actions)
     results["missing_recordings"] = [s.relpath for s in data.missing]
     return results
+
+
+def score_protocol(
+    forecast: EulerForecast,
+    data: MotionData,
+    protocol: str,
+    frames: int,
+    reported: Sequence[int],
+    stride: int,
+    bootstrap: Bootstrap,
+    device: torch.device,
+) -> dict[str, Any]:
+    """One protocol's numbers, intervals and per-window errors (see :func:`evaluate_model`)."""
+    windows = {
+        action: torch.from_numpy(data.test_windows(action, frames, protocol, stride)).to(device)
+        for action in data.evaluable_actions
+    }
+    per_window = window_errors(forecast, windows, data.normalization)
+    curves = mean_over_windows(per_window)
+    columns = [frame_of_ms(m) for m in reported]
+    scored: dict[str, Any] = {
+        "protocol": protocol_description(
+            protocol, frames, {a: len(w) for a, w in windows.items()}, stride
+        ),
+        "windows": {
+            a: [list(w) for w in data.test_window_starts(a, frames, protocol, stride)]
+            for a in windows
+        },
+        "intervals": {},
+    }
+    for metric, suffix in METRICS.items():
+        picked = {action: pick_ms(curve, reported) for action, curve in curves[metric].items()}
+        scored["actions" + suffix] = {
+            a: {str(m): v for m, v in p.items()} for a, p in picked.items()
+        }
+        scored["average" + suffix] = (
+            {str(m): sum(p[m] for p in picked.values()) / len(picked) for m in reported}
+            if picked
+            else {}
+        )
+        scored["per_frame" + suffix] = {a: c.tolist() for a, c in curves[metric].items()}
+        at_ms = {a: e[:, columns].double().cpu().numpy() for a, e in per_window[metric].items()}
+        # each window's errors at the reported ms, in the protocol's window order
+        scored["per_window" + suffix] = {a: np.round(e, 5).tolist() for a, e in at_ms.items()}
+        scored["intervals"][metric] = window_intervals(at_ms, reported, bootstrap)
+    return scored
+
+
+def window_intervals(
+    at_ms: dict[str, np.ndarray], reported: Sequence[int], bootstrap: Bootstrap
+) -> dict[str, dict[str, list[float]]]:
+    """{action or "average": {ms: [low, high]}} from each action's (windows, ms) errors."""
+    intervals = {}
+    for k, (action, errors) in enumerate(at_ms.items()):
+        bounds = mean_interval(errors, bootstrap, bootstrap.rng(k))
+        intervals[action] = {str(m): bounds[:, i].tolist() for i, m in enumerate(reported)}
+    if at_ms:
+        bounds = average_interval(list(at_ms.values()), bootstrap)
+        intervals["average"] = {str(m): bounds[:, i].tolist() for i, m in enumerate(reported)}
+    return intervals

@@ -1,0 +1,96 @@
+"""Bootstrap confidence intervals over test windows, and paired differences between runs.
+
+A protocol's number is a mean over a handful of windows (8 per action in the official
+protocol), so two runs can differ by chance. Resampling the windows with replacement
+(percentile bootstrap, a fixed seed, a stated number of resamples) gives each mean an
+interval; resampling the *same* windows for two runs gives their difference one.
+
+Resamples are drawn as multinomial counts (how often each window is picked), so a
+replicate's mean is one matrix product, for 8 windows or 4,000.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Bootstrap:
+    """How intervals are computed; stored beside every interval."""
+
+    resamples: int = 1000
+    seed: int = 0
+    level: float = 0.95
+
+    def rng(self, *stream: int) -> np.random.Generator:
+        """A generator for one cell: the same seed and stream give the same resamples."""
+        return np.random.default_rng([self.seed, *stream])
+
+    def describe(self) -> dict[str, object]:
+        return {
+            "method": "percentile bootstrap over windows",
+            "resamples": self.resamples,
+            "seed": self.seed,
+            "level": self.level,
+        }
+
+
+def resample_weights(windows: int, bootstrap: Bootstrap, rng: np.random.Generator) -> np.ndarray:
+    """(resamples, windows) float64: each replicate's share of each window (rows sum to 1)."""
+    counts = rng.multinomial(windows, np.full(windows, 1.0 / windows), size=bootstrap.resamples)
+    return counts / windows
+
+
+def percentile_interval(replicates: np.ndarray, level: float) -> np.ndarray:
+    """(resamples, ...) -> (2, ...): the central ``level`` range of the replicates."""
+    tail = (1.0 - level) / 2.0
+    return np.quantile(replicates, [tail, 1.0 - tail], axis=0)
+
+
+def mean_interval(
+    errors: np.ndarray, bootstrap: Bootstrap, rng: np.random.Generator | None = None
+) -> np.ndarray:
+    """Interval of the mean over windows: errors (windows, ...) -> (2, ...)."""
+    rng = rng or bootstrap.rng()
+    weights = resample_weights(len(errors), bootstrap, rng)
+    replicates = np.tensordot(weights, errors, axes=(1, 0))
+    return percentile_interval(replicates, bootstrap.level)
+
+
+def average_interval(per_action: Sequence[np.ndarray], bootstrap: Bootstrap) -> np.ndarray:
+    """Interval of the average over actions of their window means, windows resampled
+    within each action: a list of (windows_a, ...) -> (2, ...)."""
+    replicates = [
+        np.tensordot(resample_weights(len(e), bootstrap, bootstrap.rng(k)), e, axes=(1, 0))
+        for k, e in enumerate(per_action)
+    ]
+    return percentile_interval(np.mean(replicates, axis=0), bootstrap.level)
+
+
+def seeds_interval(per_seed: Sequence[np.ndarray], bootstrap: Bootstrap) -> np.ndarray:
+    """Interval over seeds and windows together: each replicate picks the seeds with
+    replacement, then each picked seed's windows with replacement; (windows, ...) per seed
+    -> (2, ...)."""
+    rng = bootstrap.rng(len(per_seed))
+    stacked = np.stack(per_seed)  # (seeds, windows, ...)
+    seeds, windows = stacked.shape[:2]
+    picked = rng.integers(0, seeds, size=(bootstrap.resamples, seeds))
+    replicates = np.zeros((bootstrap.resamples, *stacked.shape[2:]))
+    for slot in range(seeds):  # each slot: a seed picked per replicate, its own window draw
+        weights = resample_weights(windows, bootstrap, rng)
+        means = np.einsum("rw,sw...->sr...", weights, stacked)  # (seeds, resamples, ...)
+        replicates += means[picked[:, slot], np.arange(bootstrap.resamples)]
+    return percentile_interval(replicates / seeds, bootstrap.level)
+
+
+def paired_difference(
+    a: np.ndarray, b: np.ndarray, bootstrap: Bootstrap
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mean of ``b - a`` over the same windows and its paired-bootstrap interval."""
+    if a.shape != b.shape:
+        raise ValueError(f"paired runs need the same windows: shapes {a.shape} and {b.shape}")
+    difference = b - a
+    return difference.mean(axis=0), mean_interval(difference, bootstrap)

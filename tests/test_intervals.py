@@ -1,0 +1,68 @@
+"""Bootstrap intervals: coverage on samples whose true mean is known, pairing, seeds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from motionlab.evaluation.intervals import (
+    Bootstrap,
+    average_interval,
+    mean_interval,
+    paired_difference,
+    seeds_interval,
+)
+
+
+def test_a_95_percent_interval_covers_the_true_mean_about_95_percent_of_the_time() -> None:
+    """Gamma(shape 4, scale 0.25) errors: true mean 1.0, skewed like error samples."""
+    rng = np.random.default_rng(123)
+    bootstrap = Bootstrap(resamples=500, seed=1)
+    trials, covered, widths = 400, 0, []
+    for trial in range(trials):
+        sample = rng.gamma(4.0, 0.25, size=(64, 1))
+        low, high = mean_interval(sample, bootstrap, np.random.default_rng(trial))[:, 0]
+        covered += low <= 1.0 <= high
+        widths.append(high - low)
+    assert 0.90 <= covered / trials <= 0.98
+    # the normal-theory width for this sample size: 2 * 1.96 * sd / sqrt(n), sd = 0.5
+    assert np.mean(widths) == pytest.approx(2 * 1.96 * 0.5 / 8, rel=0.1)
+
+
+def test_resamples_are_fixed_by_the_seed() -> None:
+    sample = np.random.default_rng(0).normal(size=(8, 3))
+    first = mean_interval(sample, Bootstrap(seed=7))
+    assert np.array_equal(first, mean_interval(sample, Bootstrap(seed=7)))
+    assert not np.array_equal(first, mean_interval(sample, Bootstrap(seed=8)))
+
+
+def test_pairing_removes_what_both_runs_share() -> None:
+    """Two runs whose per-window errors differ by a constant 0.1 plus a little noise:
+    unpaired intervals overlap, the paired difference's interval is tight around 0.1."""
+    rng = np.random.default_rng(0)
+    shared = rng.gamma(2.0, 0.5, size=(64, 2))
+    a, b = shared, shared + 0.1 + rng.normal(scale=0.01, size=shared.shape)
+    bootstrap = Bootstrap(seed=3)
+    ia, ib = mean_interval(a, bootstrap), mean_interval(b, bootstrap)
+    assert ia[1, 0] > ib[0, 0]  # unpaired intervals overlap
+    mean, (low, high) = paired_difference(a, b, bootstrap)
+    assert np.allclose(mean, 0.1, atol=0.01)
+    assert np.all(low > 0.09) and np.all(high < 0.11)
+
+
+def test_the_average_interval_brackets_the_average_and_narrows_with_actions() -> None:
+    rng = np.random.default_rng(5)
+    actions = [rng.gamma(4.0, 0.25, size=(8, 1)) + k for k in range(4)]
+    low, high = average_interval(actions, Bootstrap())[:, 0]
+    average = np.mean([a.mean() for a in actions])
+    assert low < average < high
+    one_low, one_high = mean_interval(actions[0], Bootstrap())[:, 0]
+    assert high - low < one_high - one_low
+
+
+def test_seeds_add_their_spread_to_the_interval() -> None:
+    rng = np.random.default_rng(9)
+    windows = rng.gamma(4.0, 0.25, size=(8, 1))
+    same = seeds_interval([windows, windows, windows], Bootstrap())
+    spread = seeds_interval([windows, windows + 0.5, windows - 0.5], Bootstrap())
+    assert (spread[1] - spread[0]) > (same[1] - same[0])
