@@ -23,7 +23,9 @@ from pathlib import Path
 from typing import Any
 
 from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
+from motionlab.evaluation.intervals import Bootstrap
 from motionlab.plots import plot_error_curves
+from motionlab.protocol_report import plot_protocol_averages, protocol_sections
 from motionlab.reference import PAPER_MS, published, table_layout
 
 log = logging.getLogger(__name__)
@@ -270,10 +272,15 @@ def curves_by_row(cells: dict[tuple[str, str], Cell]) -> dict[str, dict[str, lis
 
 
 def write_report(
-    folder: Path, out: Path | None = None, markdown_path: Path | None = None
+    folder: Path,
+    out: Path | None = None,
+    markdown_path: Path | None = None,
+    bootstrap: Bootstrap | None = None,
 ) -> list[Path]:
     """report.md (or ``markdown_path``), report.csv and figure3.png of every run below
-    ``folder``; a ``notes.md`` in ``folder`` is included as the report's prose."""
+    ``folder``, and for the runs that kept per-window errors protocols.csv and
+    protocols.png (every protocol with intervals); a ``notes.md`` in ``folder`` is
+    included as the report's prose."""
     runs = find_results(folder)
     if not runs:
         raise SystemExit(
@@ -290,13 +297,27 @@ def write_report(
         out / "figure3.png",
         title="Error vs time (Figure 3 layout)",
     )
-    figure_link = os.path.relpath(figure, markdown_path.parent)
+    protocol_lines, protocol_rows, averages = protocol_sections(
+        runs, _run_row, bootstrap or Bootstrap()
+    )
+    written = [markdown_path, out / "report.csv", figure]
+    bands = plot_protocol_averages(averages, out / "protocols.png") if averages else None
+    if protocol_rows:
+        with (out / "protocols.csv").open("w", newline="") as handle:
+            csv.writer(handle).writerows(protocol_rows)
+        written.append(out / "protocols.csv")
     notes = folder / "notes.md"
+
+    def link(path: Path) -> str:
+        return Path(os.path.relpath(path, markdown_path.parent)).as_posix()
+
     extra = [
         *differences_section(runs, csv_rows),
         *([notes.read_text().rstrip(), ""] if notes.is_file() else []),
-        f"![Error vs time, Figure 3's actions]({Path(figure_link).as_posix()})",
+        f"![Error vs time, Figure 3's actions]({link(figure)})",
         "",
+        *protocol_lines,
+        *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
         *runs_section(runs),
     ]
     markdown = markdown.rstrip("\n") + "\n\n" + "\n".join(extra)
@@ -304,7 +325,7 @@ def write_report(
     markdown_path.write_text(markdown.rstrip("\n") + "\n")
     with (out / "report.csv").open("w", newline="") as handle:
         csv.writer(handle).writerows(csv_rows)
-    return [markdown_path, out / "report.csv", figure]
+    return [*written, *([bands] if bands else [])]
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -1,0 +1,260 @@
+"""The report's protocol sections: every protocol's tables with bootstrap intervals, and
+whether the ranking of the rows holds from one protocol to the next.
+
+Read from each run's per-window errors: a results file lists them per protocol (under
+``protocols``); a file written before protocols were added holds the official protocol's
+at its top level.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from motionlab.evaluation.intervals import (
+    Bootstrap,
+    average_interval,
+    mean_interval,
+    seeds_interval,
+)
+from motionlab.evaluation.protocol import METRICS, frame_of_ms
+
+#: The horizon the ranking is read at (the paper's longest).
+RANKING_MS = 400
+
+
+@dataclass
+class ProtocolCell:
+    """One (protocol, row, action): each seed's per-window errors at ``ms``."""
+
+    ms: list[int]
+    per_seed: list[np.ndarray] = field(default_factory=list)  # (windows, len(ms)) each
+
+    def mean(self) -> np.ndarray:
+        return np.mean([e.mean(axis=0) for e in self.per_seed], axis=0)
+
+    def interval(self, bootstrap: Bootstrap) -> np.ndarray:
+        if len(self.per_seed) == 1:
+            return mean_interval(self.per_seed[0], bootstrap)
+        return seeds_interval(self.per_seed, bootstrap)
+
+    def windows(self) -> np.ndarray:
+        """Per-window errors averaged over seeds (the windows are the same for every seed)."""
+        return np.mean(self.per_seed, axis=0)
+
+
+def per_window_views(results: dict[str, Any]) -> dict[str, dict[str, dict[str, np.ndarray]]]:
+    """{protocol: {metric: {action: (windows, ms)}}} of one results file."""
+    ms = [int(m) for m in results["ms"]]
+    views: dict[str, dict[str, dict[str, np.ndarray]]] = {}
+    for name, scored in results.get("protocols", {}).items():
+        views[name] = {
+            metric: {a: np.asarray(v, dtype=float) for a, v in scored[f"per_window{s}"].items()}
+            for metric, s in METRICS.items()
+            if f"per_window{s}" in scored
+        }
+    if not views and "per_window" in results:  # the official protocol, full curves
+        columns = [frame_of_ms(m) for m in ms]
+        views["srnn8"] = {
+            metric: {
+                a: np.asarray(v, dtype=float)[:, columns]
+                for a, v in results[f"per_window{s}"].items()
+            }
+            for metric, s in METRICS.items()
+            if f"per_window{s}" in results
+        }
+    return views
+
+
+def gather_protocols(
+    runs: Sequence[dict[str, Any]], row_of: Any
+) -> dict[tuple[str, str, str, str], ProtocolCell]:
+    """{(protocol, metric, row, action): cell} over every run that kept per-window errors;
+    a single-action run counts only for its own action."""
+    cells: dict[tuple[str, str, str, str], ProtocolCell] = {}
+    for results in runs:
+        ms = [int(m) for m in results["ms"]]
+        row, trained_on = row_of(results), results.get("trained_on", "all")
+        for protocol, metrics in per_window_views(results).items():
+            for metric, actions in metrics.items():
+                for action, errors in actions.items():
+                    if isinstance(trained_on, str) and trained_on not in ("all", action):
+                        continue
+                    key = (protocol, metric, row, action)
+                    cells.setdefault(key, ProtocolCell(ms)).per_seed.append(errors)
+    return cells
+
+
+def _fmt(mean: float, bounds: np.ndarray, digits: int) -> str:
+    return f"{mean:.{digits}f} [{bounds[0]:.{digits}f}, {bounds[1]:.{digits}f}]"
+
+
+def averages(
+    cells: dict[tuple[str, str, str, str], ProtocolCell], bootstrap: Bootstrap
+) -> dict[tuple[str, str, str], tuple[list[int], np.ndarray, np.ndarray, int]]:
+    """{(protocol, metric, row): (ms, mean, interval, actions)} over the actions each row
+    has; the interval resamples windows within each action (seeds averaged)."""
+    grouped: dict[tuple[str, str, str], list[ProtocolCell]] = defaultdict(list)
+    for (protocol, metric, row, _action), cell in sorted(cells.items()):
+        grouped[(protocol, metric, row)].append(cell)
+    out = {}
+    for key, group in grouped.items():
+        mean = np.mean([c.mean() for c in group], axis=0)
+        bounds = average_interval([c.windows() for c in group], bootstrap)
+        out[key] = (group[0].ms, mean, bounds, len(group))
+    return out
+
+
+def protocol_sections(
+    runs: Sequence[dict[str, Any]], row_of: Any, bootstrap: Bootstrap
+) -> tuple[list[str], list[list[str]], dict]:
+    """Markdown lines, CSV rows (protocol, metric, row, action, ms, mean, low, high) and the
+    averages (for the figure) of every protocol present in ``runs``."""
+    cells = gather_protocols(runs, row_of)
+    if not cells:
+        return [], [], {}
+    average = averages(cells, bootstrap)
+    protocols = sorted({p for p, *_ in cells}, key=_protocol_order)
+    lines = [
+        "## Protocols, with 95% intervals",
+        "",
+        f"Each cell: mean [95% interval]; {bootstrap.describe()['method']}, "
+        f"{bootstrap.resamples} resamples, seed {bootstrap.seed}; several seeds: seeds "
+        "and windows resampled together; averages: windows resampled within each action.",
+        "",
+    ]
+    csv_rows = [["protocol", "metric", "row", "action", "ms", "mean", "low", "high", "runs"]]
+    for protocol in protocols:
+        for metric, digits in (("euler", 2), ("mm", 1)):
+            keys = sorted(k for k in cells if k[0] == protocol and k[1] == metric)
+            if not keys:
+                continue
+            ms = cells[keys[0]].ms
+            actions = sorted({k[3] for k in keys})
+            rows = sorted({k[2] for k in keys})
+            unit = "Euler-angle error" if metric == "euler" else "3D joint error (mm), average"
+            lines += [f"### {protocol}: {unit}", ""]
+            header = ["row", "action", *(f"{m} ms" for m in ms)]
+            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            # per action for the paper's metric; the 3D error's average only
+            for action in [*actions, "average"] if metric == "euler" else ["average"]:
+                for row in rows:
+                    if action == "average":
+                        if (protocol, metric, row) not in average:
+                            continue
+                        _, mean, bounds, count = average[(protocol, metric, row)]
+                        label, runs_count = f"average ({count})", ""
+                    else:
+                        cell = cells.get((protocol, metric, row, action))
+                        if cell is None:
+                            continue
+                        mean, bounds = cell.mean(), cell.interval(bootstrap)
+                        label, runs_count = action, str(len(cell.per_seed))
+                    shown = [_fmt(mean[i], bounds[:, i], digits) for i in range(len(ms))]
+                    lines.append("| " + " | ".join([row, label, *shown]) + " |")
+                    for i, m in enumerate(ms):
+                        csv_rows.append(
+                            [protocol, metric, row, label, str(m)]
+                            + [f"{mean[i]:.4f}", f"{bounds[0, i]:.4f}", f"{bounds[1, i]:.4f}"]
+                            + [runs_count]
+                        )
+            lines.append("")
+    lines += ranking_section(average, protocols)
+    return lines, csv_rows, average
+
+
+def ranking_section(average: dict, protocols: Sequence[str]) -> list[str]:
+    """The rows ordered by their average Euler error at ``RANKING_MS`` under each protocol,
+    with the neighbours whose intervals overlap, and whether the order holds."""
+    lines = [
+        f"## Does the ranking hold? (average Euler error at {RANKING_MS} ms)",
+        "",
+        "Rows averaged over the most actions, so that every average is over the same ones.",
+        "",
+    ]
+    orders = {}
+    for protocol in protocols:
+        entries = []
+        for (p, metric, row), (ms, mean, bounds, count) in average.items():
+            if p == protocol and metric == "euler" and RANKING_MS in ms:
+                i = ms.index(RANKING_MS)
+                entries.append((mean[i], row, bounds[:, i], count))
+        if not entries:
+            continue
+        most = max(e[3] for e in entries)
+        left_out = sorted(e[1] for e in entries if e[3] < most)
+        entries = [e for e in entries if e[3] == most]
+        entries.sort(key=lambda e: (e[0], e[1]))
+        orders[protocol] = [row for _, row, _, _ in entries]
+        ranked = " < ".join(f"{row} {m:.3f} [{b[0]:.3f}, {b[1]:.3f}]" for m, row, b, _ in entries)
+        overlapping = [
+            f"{a[1]} / {b[1]}"
+            for a, b in zip(entries, entries[1:], strict=False)
+            if a[2][1] >= b[2][0]
+        ]
+        lines.append(f"- **{protocol}** ({most} actions): {ranked}")
+        if left_out:
+            lines.append(f"  - fewer actions, not ranked: {', '.join(left_out)}")
+        lines.append(
+            "  - neighbours whose intervals overlap: "
+            + (", ".join(overlapping) if overlapping else "none")
+        )
+    if len(orders) > 1:
+        reference, *others = list(orders)
+        for other in others:
+            common = [r for r in orders[reference] if r in orders[other]]
+            theirs = [r for r in orders[other] if r in common]
+            verdict = (
+                "the same order" if common == theirs else "a different order: " + " < ".join(theirs)
+            )
+            lines.append(f"- {other} against {reference}: {verdict}")
+    return [*lines, ""]
+
+
+def _protocol_order(name: str) -> tuple[int, str]:
+    known = ("srnn8", "random256", "all")
+    return (known.index(name) if name in known else len(known), name)
+
+
+def plot_protocol_averages(average: dict, path: Path) -> Path | None:
+    """Average Euler error vs time, one panel per protocol, interval bands per row."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    protocols = sorted({p for p, m, _ in average if m == "euler"}, key=_protocol_order)
+    if not protocols:
+        return None
+    rows = sorted({r for p, m, r in average if m == "euler"})
+    palette = plt.get_cmap("tab20" if len(rows) > 10 else "tab10")
+    figure, axes = plt.subplots(
+        1, len(protocols), figsize=(4.5 * len(protocols), 3.6), sharey=True, squeeze=False
+    )
+    for axis, protocol in zip(axes[0], protocols, strict=True):
+        for k, row in enumerate(rows):
+            if (protocol, "euler", row) not in average:
+                continue
+            ms, mean, bounds, _ = average[(protocol, "euler", row)]
+            colour = palette(k % palette.N)
+            axis.plot(ms, mean, marker="o", markersize=3, label=row, color=colour)
+            axis.fill_between(ms, bounds[0], bounds[1], color=colour, alpha=0.18, linewidth=0)
+        axis.set_title(protocol)
+        axis.set_xlabel("ms after the last observed frame")
+        axis.grid(alpha=0.3)
+    axes[0][0].set_ylabel("average Euler-angle error")
+    legend = {}
+    for axis in axes[0]:  # every row once, whichever panels it appears in
+        for handle, label in zip(*axis.get_legend_handles_labels(), strict=True):
+            legend.setdefault(label, handle)
+    figure.legend(legend.values(), legend.keys(), fontsize=7, loc="center right")
+    figure.suptitle("Error vs time per protocol (bands: 95% intervals)")
+    figure.tight_layout(rect=(0, 0, 0.84, 1))
+    figure.savefig(path, dpi=110, metadata={"Software": None})
+    plt.close(figure)
+    return path

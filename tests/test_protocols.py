@@ -1,0 +1,84 @@
+"""Protocols end to end: several in one evaluation, the report's interval tables and
+ranking, and paired comparisons of two runs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from motionlab.compare import compare
+from motionlab.data import load_motion_data
+from motionlab.evaluation.intervals import Bootstrap
+from motionlab.evaluation.results import write_results
+from motionlab.evaluation.runner import evaluate_model
+from motionlab.models import RunningAverage
+from motionlab.report import write_report
+
+PROTOCOLS = ("srnn8", "random256", "all")
+
+
+@pytest.fixture(scope="module")
+def scored(synthetic_folder: Path) -> dict[int, dict]:
+    data = load_motion_data(synthetic_folder, actions=["walking", "eating"], allow_missing=True)
+    return {
+        frames: evaluate_model(
+            RunningAverage(frames), data, horizon_ms=400, protocols=PROTOCOLS, stride=25
+        )
+        for frames in (1, 4)
+    }
+
+
+def test_every_protocol_is_scored_and_the_first_is_the_top_level(scored) -> None:
+    results = scored[1]
+    assert list(results["protocols"]) == list(PROTOCOLS)
+    srnn8 = results["protocols"]["srnn8"]
+    assert results["actions"] == srnn8["actions"] and results["protocol"]["name"] == "srnn8"
+    for name, count in (("srnn8", 8), ("random256", 256)):
+        assert results["protocols"][name]["protocol"]["windows"]["walking"] == count
+    # the official windows open the 256, so their per-window errors do too
+    first8 = np.array(results["protocols"]["random256"]["per_window"]["walking"][:8])
+    assert np.allclose(first8, srnn8["per_window"]["walking"], atol=1e-5)
+    for name in PROTOCOLS:
+        p = results["protocols"][name]
+        per_window = np.array(p["per_window"]["eating"])
+        assert np.allclose(per_window.mean(0), list(p["actions"]["eating"].values()), atol=1e-5)
+        low, high = np.array([p["intervals"]["euler"]["eating"][m] for m in ("80", "400")]).T
+        assert np.all(low <= per_window.mean(0)[[0, 3]]) and np.all(
+            per_window.mean(0)[[0, 3]] <= high
+        )
+
+
+def test_the_paired_difference_is_the_difference_of_the_means(scored) -> None:
+    ms, differences = compare(scored[1], scored[4], "random256", "euler", Bootstrap())
+    a, b = scored[1]["protocols"]["random256"], scored[4]["protocols"]["random256"]
+    for action in ("walking", "eating"):
+        expected = [b["actions"][action][str(m)] - a["actions"][action][str(m)] for m in ms]
+        mean, bounds = differences[action]
+        assert np.allclose(mean, expected, atol=1e-5)
+        assert np.all(bounds[0] <= mean) and np.all(mean <= bounds[1])
+    # a run against itself: no difference, a zero-width interval
+    mean, bounds = compare(scored[1], scored[1], "all", "mm", Bootstrap())[1]["average (2)"]
+    assert np.allclose(mean, 0) and np.allclose(bounds, 0)
+
+
+def test_the_report_shows_each_protocol_and_the_ranking(scored, tmp_path: Path) -> None:
+    for frames, results in scored.items():
+        write_results(results, tmp_path / f"ra{frames}")
+    write_report(tmp_path)
+    report = (tmp_path / "report.md").read_text()
+    for name in PROTOCOLS:
+        assert f"### {name}: Euler-angle error" in report
+    averages = {
+        f: json.loads((tmp_path / f"ra{f}" / "results.json").read_text())["protocols"]["all"][
+            "average"
+        ]["400"]
+        for f in (1, 4)
+    }
+    order = sorted(averages, key=averages.get)
+    names = {1: "Zero-velocity", 4: "Running avg. 4"}
+    ranked = next(line for line in report.splitlines() if line.startswith("- **all**"))
+    assert ranked.index(names[order[0]]) < ranked.index(names[order[1]])
+    assert (tmp_path / "protocols.csv").is_file() and (tmp_path / "protocols.png").is_file()
