@@ -67,6 +67,7 @@ def test_auto_picks_fused_for_fp32_on_the_cpu_and_reference_otherwise() -> None:
     model = Seq2SeqGRU(10, 32)
     expected = "fused" if native.ops() is not None else "reference"
     assert model.decoder.implementation() == expected
+    assert model.decoder.implementation(batch=2816) == "reference"  # the large protocols
     assert model.double().decoder.implementation() == "reference"
     assert Seq2SeqGRU(10, 32, impl="reference").decoder.implementation() == "reference"
 

@@ -21,7 +21,10 @@ Two implementations compute the same numbers:
   to one product per sequence, the elementwise work in C++.
 
 ``"auto"`` (the default) picks the fused one for float32 weights on a CPU once its C++
-part builds, and the reference everywhere else (CUDA, float64, no compiler).
+part builds, at batches up to ``FUSED_MAX_BATCH`` (training's 16, the official protocol's
+88 windows), and the reference everywhere else (CUDA, float64, no compiler, and the
+thousands of windows of the larger protocols, where the products dominate and the plain
+row-major layout is faster).
 """
 
 from __future__ import annotations
@@ -37,6 +40,8 @@ from motionlab.errors import ConfigError
 Init = Literal["tensorflow", "pytorch"]
 Impl = Literal["auto", "fused", "reference"]
 IMPLS: tuple[str, ...] = ("auto", "fused", "reference")
+#: Above this batch ``auto`` runs the reference (measured: 2,816 windows ran 1.6x faster).
+FUSED_MAX_BATCH = 256
 
 
 class TFGRUCell(nn.Module):
@@ -152,22 +157,25 @@ class GRUStack(nn.Module):
     def zero_states(self, batch: int, like: torch.Tensor) -> list[torch.Tensor]:
         return [like.new_zeros(batch, self.hidden_size) for _ in self.cells]
 
-    def unroll(self, steps: int) -> Unroll:
-        """The implementation for a pass of about ``steps`` steps (the fused one shares
-        its per-sequence buffers between them; more steps still work)."""
-        if self.implementation() == "reference":
+    def unroll(self, steps: int, batch: int = 1) -> Unroll:
+        """The implementation for a pass of about ``steps`` steps over ``batch`` sequences
+        (the fused one shares its per-sequence buffers between the steps)."""
+        if self.implementation(batch) == "reference":
             return ReferenceUnroll(self.cells)
         from motionlab.models.fused import FusedUnroll
 
         return FusedUnroll(self.cells, steps)
 
     @torch.compiler.disable  # a Python-level choice, made before any tensor work
-    def implementation(self) -> str:
-        """``"fused"`` or ``"reference"``: what ``impl`` means for the weights as they are."""
+    def implementation(self, batch: int = 1) -> str:
+        """``"fused"`` or ``"reference"``: what ``impl`` means for the weights as they are
+        and a batch of this size."""
         if self.impl != "auto":
             return self.impl
         weight = self.cells[0].gate_state_weight
         if weight.device.type != "cpu" or weight.dtype != torch.float32:
+            return "reference"
+        if batch > FUSED_MAX_BATCH:
             return "reference"
         from motionlab.models.fused import native
 

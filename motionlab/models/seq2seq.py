@@ -87,16 +87,14 @@ class Seq2SeqGRU(Forecaster):
         at each step after the first; otherwise the decoder reads its own previous
         prediction, not detached.
         """
-        encoder_steps = observed.shape[1] - 1
+        batch, encoder_steps = len(observed), observed.shape[1] - 1
         if self.tied:  # one GRU: one pass over encoder and decoder steps together
-            encoder = decoder = self.decoder.unroll(encoder_steps + future_frames)
+            encoder = decoder = self.decoder.unroll(encoder_steps + future_frames, batch)
         else:
-            encoder = self.encoder.unroll(encoder_steps)
-            decoder = self.decoder.unroll(future_frames)
+            encoder = self.encoder.unroll(encoder_steps, batch)
+            decoder = self.decoder.unroll(future_frames, batch)
 
-        states = encoder.sequence(
-            observed[:, :-1], self.encoder.zero_states(len(observed), observed)
-        )
+        states = encoder.sequence(observed[:, :-1], self.encoder.zero_states(batch, observed))
 
         teacher = targets if self.decoding == "supervised" and targets is not None else None
         frame = observed[:, -1]
