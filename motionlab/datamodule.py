@@ -63,13 +63,15 @@ class MotionDataModule(L.LightningDataModule):
     def train_dataloader(self) -> DataLoader:
         # Resuming: Lightning restores the step before asking for this loader, so the stream
         # continues with the batch of the next step.
-        start = self.trainer.global_step if self.trainer is not None else 0
+        trainer = self.trainer
         stream = TrainingWindows(
             list(self.load().train.values()),
             SOURCE_FRAMES + self.target_frames,
             self.batch_size,
             self.seed,
-            start_step=start,
+            start_step=trainer.global_step if trainer is not None else 0,
+            rank=trainer.global_rank if trainer is not None else 0,
+            world_size=trainer.world_size if trainer is not None else 1,
         )
         return DataLoader(
             stream, batch_size=None, num_workers=self.num_workers, persistent_workers=False
@@ -77,7 +79,9 @@ class MotionDataModule(L.LightningDataModule):
 
     def val_dataloader(self) -> DataLoader:
         data = self.load()
-        # one batch per evaluable action: its 8 windows, observed + eval_frames future
+        # one batch per evaluable action: its 8 windows, observed + eval_frames future; under
+        # data-parallel training every process scores every action (trainer.
+        # use_distributed_sampler is false), so each holds the whole protocol's numbers
         items: list[dict[str, Any]] = [
             {"action": a, "windows": torch.from_numpy(data.test_windows(a, self.eval_frames))}
             for a in data.evaluable_actions

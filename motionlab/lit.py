@@ -55,7 +55,8 @@ class MotionForecaster(L.LightningModule):
         predicted = self.model(observed, targets.shape[1], targets=targets)
         # by default over every output column (label columns too, as the official loss)
         loss = model_loss(self.model, predicted, targets)
-        self.log("train/loss", loss, on_step=True, on_epoch=False, prog_bar=True)
+        # averaged over the processes of a data-parallel run: the global batch's loss
+        self.log("train/loss", loss, on_step=True, on_epoch=False, prog_bar=True, sync_dist=True)
         return loss
 
     def configure_gradient_clipping(

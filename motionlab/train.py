@@ -101,6 +101,8 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         print(f"resuming from {interrupted}")
         ckpt_path = str(interrupted)
     trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path)
+    if not trainer.is_global_zero:  # data-parallel: one process evaluates and writes
+        return {}
     results = evaluate_model(
         module.model.to(module.device),
         datamodule.load(),
@@ -149,6 +151,8 @@ def record_folder(cfg: DictConfig) -> Path | None:
 @friendly_errors
 def main(cfg: DictConfig) -> None:
     results = train(cfg)
+    if not results:  # a data-parallel run's other processes
+        return
     print_and_write(results, cfg.paths.run_dir)
     record = record_folder(cfg)
     if record is not None:

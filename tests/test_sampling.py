@@ -5,10 +5,12 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
+import pytest
 import torch
 from torch.utils.data import DataLoader
 
 from motionlab.data.sampling import TrainingWindows
+from motionlab.errors import DataError
 
 
 def sequences() -> list[np.ndarray]:
@@ -56,3 +58,18 @@ def test_resumed_stream_and_workers_continue_the_same_sequence() -> None:
     assert all(
         torch.equal(a, b) for a, b in zip(expected, itertools.islice(loader, 6), strict=True)
     )
+
+
+def test_data_parallel_processes_share_the_global_batch() -> None:
+    """Rank r of N takes rows r*B/N..(r+1)*B/N of the one-process batch of the same step."""
+    rng = np.random.default_rng(0)
+    sequences = [rng.normal(size=(200 + 10 * k, 4)).astype(np.float32) for k in range(5)]
+    whole = TrainingWindows(sequences, 60, 16, seed=3)
+    shares = [TrainingWindows(sequences, 60, 16, seed=3, rank=r, world_size=4) for r in range(4)]
+    for step in (0, 7, 12345):
+        assert torch.equal(torch.cat([s.batch(step) for s in shares]), whole.batch(step))
+
+
+def test_a_global_batch_must_split_evenly() -> None:
+    with pytest.raises(DataError, match="batch_size=16 does not split evenly over 3"):
+        TrainingWindows([np.zeros((300, 4), np.float32)], 60, 16, seed=0, world_size=3)

@@ -25,6 +25,10 @@ class TrainingWindows(IterableDataset):
 
     Each window: a recording chosen uniformly (not weighted by length), then a first frame
     uniformly in [16, n - window_frames), as the official ``get_batch`` does.
+
+    Under data-parallel training with ``world_size`` processes, ``batch_size`` is the global
+    batch and process ``rank`` takes its contiguous share of it: the processes together
+    compute the step one process would compute on the whole batch.
     """
 
     def __init__(
@@ -34,8 +38,15 @@ class TrainingWindows(IterableDataset):
         batch_size: int,
         seed: int,
         start_step: int = 0,
+        rank: int = 0,
+        world_size: int = 1,
     ) -> None:
         super().__init__()
+        if batch_size % world_size:
+            raise DataError(
+                f"batch_size={batch_size} does not split evenly over {world_size} processes; "
+                f"choose a multiple of {world_size}"
+            )
         short = [len(s) for s in sequences if len(s) - window_frames <= SKIP_FRAMES]
         if short or not sequences:
             raise DataError(
@@ -45,9 +56,11 @@ class TrainingWindows(IterableDataset):
         self.sequences = [torch.from_numpy(np.ascontiguousarray(s)) for s in sequences]
         self.window_frames, self.batch_size = window_frames, batch_size
         self.seed, self.start_step = seed, start_step
+        share = batch_size // world_size
+        self.rows = slice(rank * share, (rank + 1) * share)
 
     def batch(self, step: int) -> torch.Tensor:
-        """The batch of training step ``step`` (0-based)."""
+        """This process's share of the batch of training step ``step`` (0-based)."""
         rng = np.random.default_rng([self.seed, step])
         chosen = rng.integers(0, len(self.sequences), size=self.batch_size)
         lengths = np.array([len(self.sequences[i]) for i in chosen])
@@ -55,7 +68,7 @@ class TrainingWindows(IterableDataset):
         return torch.stack(
             [
                 self.sequences[i][s : s + self.window_frames]
-                for i, s in zip(chosen, starts, strict=True)
+                for i, s in zip(chosen[self.rows], starts[self.rows], strict=True)
             ]
         )
 
