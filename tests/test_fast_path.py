@@ -203,3 +203,28 @@ def test_the_decoder_input_projection_stays_fp32_under_autocast() -> None:
         cast = deferred_linear(x, DeferredWeight(weight, 1), bias)
     assert kept.dtype == torch.float32 and cast.dtype == torch.bfloat16
     torch.testing.assert_close(kept, torch.addmm(bias[:, None], weight, x))
+
+
+@pytest.mark.parametrize(("tied", "decoding"), [(True, "sampling"), (False, "supervised")])
+def test_the_reference_is_captured_whole_by_torch_compile(tied, decoding) -> None:
+    """fullgraph=True fails on any graph break: a training step's forward and backward are
+    one graph, as CUDA graphs (mode reduce-overhead) need; gradients as in eager mode."""
+    import copy
+
+    torch.manual_seed(0)
+    model = Seq2SeqGRU(8, 16, tied=tied, decoding=decoding, impl="reference")
+    compiled_model = copy.deepcopy(model)
+    window = torch.randn(3, 60, 8)
+
+    def step(m):
+        predicted = m(window[:, :50], 10, window[:, 50:])
+        return ((predicted - window[:, 50:]) ** 2).mean()
+
+    compiled = torch.compile(step, fullgraph=True, backend="aot_eager")
+    compiled(compiled_model).backward()
+    step(model).backward()
+    for (name, eager), traced in zip(
+        model.named_parameters(), compiled_model.parameters(), strict=True
+    ):
+        assert traced.grad is not None, name
+        assert torch.allclose(traced.grad, eager.grad, rtol=1e-5, atol=1e-7), name

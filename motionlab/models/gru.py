@@ -166,12 +166,14 @@ class GRUStack(nn.Module):
 
         return FusedUnroll(self.cells, steps)
 
-    @torch.compiler.disable  # a Python-level choice, made before any tensor work
     def implementation(self, batch: int = 1) -> str:
         """``"fused"`` or ``"reference"``: what ``impl`` means for the weights as they are
-        and a batch of this size."""
+        and a batch of this size. Under ``torch.compile`` ``auto`` is the reference, which
+        the compiler captures whole (forward and backward, CUDA graphs included)."""
         if self.impl != "auto":
             return self.impl
+        if torch.compiler.is_compiling():
+            return "reference"
         weight = self.cells[0].gate_state_weight
         if weight.device.type != "cpu" or weight.dtype != torch.float32:
             return "reference"
