@@ -45,6 +45,23 @@ def hydra_overrides() -> list[str]:
         return []
 
 
+def sweep_job() -> dict[str, str]:
+    """For a job of a multirun: the command that launched the sweep and the job's folder
+    in it (re-running the command resumes or skips the job by that name)."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        hydra_cfg = HydraConfig.get()
+    except (ImportError, ValueError):
+        return {}
+    if hydra_cfg.mode is None or hydra_cfg.mode.name != "MULTIRUN":
+        return {}
+    return {
+        "sweep_command": " ".join(["python", "-m", _module_name(), *sys.argv[1:]]),
+        "job": str(hydra_cfg.sweep.subdir),
+    }
+
+
 def describe_device(device: torch.device | str) -> str:
     """A device in words: the GPU's name, or the CPU's architecture and thread count."""
     device = torch.device(device)
@@ -70,6 +87,7 @@ def provenance(
         **code,
         "command": " ".join(["python", "-m", _module_name(), *hydra_overrides()]),
         "overrides": hydra_overrides(),
+        **sweep_job(),
         "device": describe_device(device),
         "precision": precision,
         "torch": torch.__version__,

@@ -238,6 +238,8 @@ def test_a_record_is_completed_job_by_job(tmp_path: Path) -> None:
         return {str(f.parent.relative_to(record)) for f in record.rglob("results.json")}
 
     assert sweep() == {"residual_sa/walking/seed0"}
+    made = json.loads((record / "residual_sa/walking/seed0/results.json").read_text())["provenance"]
+    assert made["job"] == "residual_sa/walking/seed0" and "+table=tiny" in made["sweep_command"]
     assert sweep() == {"residual_sa/walking/seed0", "residual_sa/eating/seed0"}
     launched_before = len(list((tmp_path / "sweep").rglob("results.json")))
     assert sweep() == {"residual_sa/walking/seed0", "residual_sa/eating/seed0"}
