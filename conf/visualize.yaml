@@ -10,6 +10,6 @@ defaults:
 
 ckpt: null         # a trained checkpoint: drawn instead of `model`
 action: walking    # which action's test windows
-window: 0          # which of its 8 official windows (0..7)
+window: 0          # which of its windows under eval.protocol (srnn8: 0..7)
 horizon_ms: 1000   # how far to forecast
 device: cpu

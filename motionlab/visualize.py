@@ -16,10 +16,10 @@ import hydra
 import torch
 from omegaconf import DictConfig
 
-from motionlab.config import friendly_errors
+from motionlab.config import eval_arguments, friendly_errors
 from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import FRAME_MS
-from motionlab.data.windows import NUM_TEST_WINDOWS, SOURCE_FRAMES
+from motionlab.data.windows import ALL_STRIDE, SOURCE_FRAMES
 from motionlab.errors import ConfigError
 from motionlab.evaluate import load_forecaster
 from motionlab.evaluation.kinematics import euler_positions
@@ -31,19 +31,31 @@ from motionlab.validate import EVALUATE_RULES, check
 
 
 @torch.no_grad()
-def forecast_positions(model, data: MotionData, action: str, window: int, horizon_ms: int):
-    """(observed, ground truth, predicted) joint positions in mm of one test window."""
+def forecast_positions(
+    model,
+    data: MotionData,
+    action: str,
+    window: int,
+    horizon_ms: int,
+    protocol: str = "srnn8",
+    stride: int = ALL_STRIDE,
+):
+    """(observed, ground truth, predicted) joint positions in mm of one test window of
+    ``protocol``."""
     if action not in data.evaluable_actions:
         raise ConfigError(
             f"action={action}: no test recordings for it here; "
             f"choose one of {', '.join(data.evaluable_actions)}"
         )
-    if not 0 <= window < NUM_TEST_WINDOWS:
-        raise ConfigError(f"window={window}: choose 0..{NUM_TEST_WINDOWS - 1}")
     frames = horizon_ms // FRAME_MS
+    count = len(data.test_window_starts(action, frames, protocol, stride))
+    if not 0 <= window < count:
+        raise ConfigError(f"window={window}: {protocol} has windows 0..{count - 1} of {action}")
     weight = next(iter(model.parameters()), None)
     device = weight.device if weight is not None else torch.device("cpu")
-    windows = torch.from_numpy(data.test_windows(action, frames)).to(device)
+    windows = torch.from_numpy(data.test_windows(action, frames, protocol, stride))
+    windows = windows[window : window + 1].to(device)
+    window = 0
     observed = windows[:, :SOURCE_FRAMES]
     predicted = euler_forecaster(model.eval(), data.normalization)(observed, frames)
     truth = to_euler(windows, data.normalization)
@@ -60,8 +72,15 @@ def forecast_positions(model, data: MotionData, action: str, window: int, horizo
 def main(cfg: DictConfig) -> None:
     check(cfg, EVALUATE_RULES)
     forecaster = load_forecaster(cfg)
+    protocols = eval_arguments(cfg.eval)["protocols"]
     observed, truth, predicted = forecast_positions(
-        forecaster.model, forecaster.data, str(cfg.action), int(cfg.window), int(cfg.horizon_ms)
+        forecaster.model,
+        forecaster.data,
+        str(cfg.action),
+        int(cfg.window),
+        int(cfg.horizon_ms),
+        protocols[0],
+        int(cfg.eval.stride),
     )
     name = forecaster.name or model_name(forecaster.model)
     title = f"{name} — {cfg.action}, window {cfg.window}"
