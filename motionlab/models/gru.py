@@ -168,17 +168,18 @@ class GRUStack(nn.Module):
 
     def implementation(self, batch: int = 1) -> str:
         """``"fused"`` or ``"reference"``: what ``impl`` means for the weights as they are
-        and a batch of this size. Under ``torch.compile`` ``auto`` is the reference, which
-        the compiler captures whole (forward and backward, CUDA graphs included)."""
+        and a batch of this size. On a GPU that is the reference, which ``torch.compile``
+        captures whole (forward and backward, CUDA graphs included); compiling on a CPU
+        keeps the fused steps (out of the graph), which stay the faster there."""
         if self.impl != "auto":
             return self.impl
-        if torch.compiler.is_compiling():
-            return "reference"
         weight = self.cells[0].gate_state_weight
         if weight.device.type != "cpu" or weight.dtype != torch.float32:
             return "reference"
         if batch > FUSED_MAX_BATCH:
             return "reference"
+        if torch.compiler.is_compiling():  # whether the C++ part builds is decided eagerly
+            return "fused"
         from motionlab.models.fused import native
 
         return "fused" if native.ops() is not None else "reference"
