@@ -53,13 +53,13 @@ def compare(
     if not actions:
         raise SystemExit("error: the two runs share no evaluated action")
     differences: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    paired = []
+    paired: dict[str, np.ndarray] = {}
     for action in actions:
         if windows_a and windows_b and windows_a.get(action) != windows_b.get(action):
             raise SystemExit(f"error: {action}: the runs scored different windows")
         errors_a, errors_b = views_a[protocol][metric][action], views_b[protocol][metric][action]
-        differences[action] = paired_difference(errors_a, errors_b, bootstrap)
-        paired.append(errors_b - errors_a)
+        differences[action] = paired_difference(errors_a, errors_b, bootstrap, action)
+        paired[action] = errors_b - errors_a
     mean = np.mean([d[0] for d in differences.values()], axis=0)
     differences[f"average ({len(actions)})"] = (mean, average_interval(paired, bootstrap))
     return ms, differences

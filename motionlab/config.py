@@ -90,8 +90,9 @@ def _remove_empty_run_folder() -> None:
         folder = Path(HydraConfig.get().runtime.output_dir)
     except (ImportError, ValueError):
         return
-    only_hydra = all(p.name == ".hydra" or p.suffix == ".log" for p in folder.iterdir())
-    if folder.is_dir() and only_hydra:
+    if not folder.is_dir() or folder == Path.cwd() or folder in Path.cwd().parents:
+        return
+    if all(p.name == ".hydra" or p.suffix == ".log" for p in folder.iterdir()):
         shutil.rmtree(folder, ignore_errors=True)
         for parent in list(folder.parents)[:3]:  # e.g. the date folder, if now empty
             if parent == Path.cwd() or not parent.is_dir() or any(parent.iterdir()):

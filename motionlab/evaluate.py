@@ -22,6 +22,7 @@ from torch import nn
 
 from motionlab.config import data_from_config, eval_arguments, friendly_errors
 from motionlab.data import MotionData
+from motionlab.errors import ConfigError
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.lit import MotionForecaster
@@ -87,7 +88,13 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
 def load_checkpoint(path: str, device: str) -> MotionForecaster:
     """A training checkpoint as its LightningModule, in evaluation mode."""
     check_checkpoint("ckpt", path)
-    return MotionForecaster.load_from_checkpoint(path, map_location=device).eval()
+    try:
+        return MotionForecaster.load_from_checkpoint(path, map_location=device).eval()
+    except TypeError as error:  # hyperparameters this version's LightningModule lacks
+        raise ConfigError(
+            f"ckpt={path}: written by another version of motionlab ({error}); evaluate it "
+            "with the commit that trained it (its results.json names the commit)"
+        ) from None
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")

@@ -89,7 +89,9 @@ class Predictor:
         normalized = self.normalization.normalize(raw[:, -SOURCE_FRAMES:])
         normalized = np.concatenate([normalized, self._label(action, normalized.shape[:2])], -1)
         inputs = torch.from_numpy(normalized).to(self.device)
-        model_input = to_model_space(inputs, self.space, self.normalization).to(torch.float32)
+        weight = next(iter(self.model.parameters()), None)
+        dtype = weight.dtype if weight is not None else torch.float32
+        model_input = to_model_space(inputs, self.space, self.normalization).to(dtype)
         predicted = self.model(model_input, frames)
         if self.space == "normalized":
             predicted = self.normalization.denormalize(predicted[..., : self.normalization.width])

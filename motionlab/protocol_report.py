@@ -8,6 +8,7 @@ at its top level.
 
 from __future__ import annotations
 
+import logging
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -16,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from motionlab.data.windows import PROTOCOLS
 from motionlab.evaluation.intervals import (
     Bootstrap,
     average_interval,
@@ -23,6 +25,8 @@ from motionlab.evaluation.intervals import (
     seeds_interval,
 )
 from motionlab.evaluation.protocol import METRICS, frame_of_ms
+
+log = logging.getLogger(__name__)
 
 #: The horizon the ranking is read at (the paper's longest).
 RANKING_MS = 400
@@ -32,6 +36,7 @@ RANKING_MS = 400
 class ProtocolCell:
     """One (protocol, row, action): each seed's per-window errors at ``ms``."""
 
+    action: str
     ms: list[int]
     per_seed: list[np.ndarray] = field(default_factory=list)  # (windows, len(ms)) each
 
@@ -39,9 +44,10 @@ class ProtocolCell:
         return np.mean([e.mean(axis=0) for e in self.per_seed], axis=0)
 
     def interval(self, bootstrap: Bootstrap) -> np.ndarray:
+        """One seed: the interval its results file holds (the same resamples)."""
         if len(self.per_seed) == 1:
-            return mean_interval(self.per_seed[0], bootstrap)
-        return seeds_interval(self.per_seed, bootstrap)
+            return mean_interval(self.per_seed[0], bootstrap, bootstrap.rng(self.action))
+        return seeds_interval(self.per_seed, bootstrap, self.action)
 
     def windows(self) -> np.ndarray:
         """Per-window errors averaged over seeds (the windows are the same for every seed)."""
@@ -86,7 +92,18 @@ def gather_protocols(
                     if isinstance(trained_on, str) and trained_on not in ("all", action):
                         continue
                     key = (protocol, metric, row, action)
-                    cells.setdefault(key, ProtocolCell(ms)).per_seed.append(errors)
+                    cell = cells.setdefault(key, ProtocolCell(action, ms))
+                    if cell.per_seed and (cell.ms, cell.per_seed[0].shape) != (ms, errors.shape):
+                        log.warning(  # another horizon or stride: not the same windows
+                            "%s: %s %s %s was scored on other windows than the runs before "
+                            "it; left out of the protocol tables",
+                            results.get("_file", "a run"),
+                            protocol,
+                            row,
+                            action,
+                        )
+                        continue
+                    cell.per_seed.append(errors)
     return cells
 
 
@@ -105,8 +122,8 @@ def averages(
     out = {}
     for key, group in grouped.items():
         mean = np.mean([c.mean() for c in group], axis=0)
-        bounds = average_interval([c.windows() for c in group], bootstrap)
-        out[key] = (group[0].ms, mean, bounds, len(group))
+        bounds = average_interval({c.action: c.windows() for c in group}, bootstrap)
+        out[key] = (group[0].ms, mean, bounds, frozenset(c.action for c in group))
     return out
 
 
@@ -147,8 +164,8 @@ def protocol_sections(
                     if action == "average":
                         if (protocol, metric, row) not in average:
                             continue
-                        _, mean, bounds, count = average[(protocol, metric, row)]
-                        label, runs_count = f"average ({count})", ""
+                        _, mean, bounds, covered = average[(protocol, metric, row)]
+                        label, runs_count = f"average ({len(covered)})", ""
                     else:
                         cell = cells.get((protocol, metric, row, action))
                         if cell is None:
@@ -174,21 +191,22 @@ def ranking_section(average: dict, protocols: Sequence[str]) -> list[str]:
     lines = [
         f"## Does the ranking hold? (average Euler error at {RANKING_MS} ms)",
         "",
-        "Rows averaged over the most actions, so that every average is over the same ones.",
+        "Ranked: the rows whose averages are over the same, largest set of actions.",
         "",
     ]
     orders = {}
     for protocol in protocols:
         entries = []
-        for (p, metric, row), (ms, mean, bounds, count) in average.items():
+        for (p, metric, row), (ms, mean, bounds, covered) in average.items():
             if p == protocol and metric == "euler" and RANKING_MS in ms:
                 i = ms.index(RANKING_MS)
-                entries.append((mean[i], row, bounds[:, i], count))
+                entries.append((mean[i], row, bounds[:, i], covered))
         if not entries:
             continue
-        most = max(e[3] for e in entries)
-        left_out = sorted(e[1] for e in entries if e[3] < most)
-        entries = [e for e in entries if e[3] == most]
+        largest = max((e[3] for e in entries), key=lambda c: (len(c), sorted(c)))
+        most = len(largest)
+        left_out = sorted(e[1] for e in entries if e[3] != largest)
+        entries = [e for e in entries if e[3] == largest]
         entries.sort(key=lambda e: (e[0], e[1]))
         orders[protocol] = [row for _, row, _, _ in entries]
         ranked = " < ".join(f"{row} {m:.3f} [{b[0]:.3f}, {b[1]:.3f}]" for m, row, b, _ in entries)
@@ -199,7 +217,7 @@ def ranking_section(average: dict, protocols: Sequence[str]) -> list[str]:
         ]
         lines.append(f"- **{protocol}** ({most} actions): {ranked}")
         if left_out:
-            lines.append(f"  - fewer actions, not ranked: {', '.join(left_out)}")
+            lines.append(f"  - over other actions, not ranked: {', '.join(left_out)}")
         lines.append(
             "  - neighbours whose intervals overlap: "
             + (", ".join(overlapping) if overlapping else "none")
@@ -217,8 +235,7 @@ def ranking_section(average: dict, protocols: Sequence[str]) -> list[str]:
 
 
 def _protocol_order(name: str) -> tuple[int, str]:
-    known = ("srnn8", "random256", "all")
-    return (known.index(name) if name in known else len(known), name)
+    return (PROTOCOLS.index(name) if name in PROTOCOLS else len(PROTOCOLS), name)
 
 
 def plot_protocol_averages(average: dict, path: Path) -> Path | None:

@@ -56,10 +56,10 @@ def sweep_job() -> dict[str, str]:
         return {}
     if hydra_cfg.mode is None or hydra_cfg.mode.name != "MULTIRUN":
         return {}
-    return {
-        "sweep_command": " ".join(["python", "-m", _module_name(), *sys.argv[1:]]),
-        "job": str(hydra_cfg.sweep.subdir),
-    }
+    job = {"job": str(hydra_cfg.sweep.subdir)}
+    if Path(sys.argv[0]).stem == "train":  # in the launching process (not a launcher worker)
+        job["sweep_command"] = " ".join(["python", "-m", _module_name(), *sys.argv[1:]])
+    return job
 
 
 def describe_device(device: torch.device | str) -> str:

@@ -204,8 +204,9 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
         "",
     ]
     csv_rows = [["table", "row", "action", "ms", "ours", "ours_std", "runs", "paper", "diff"]]
+    paper_rows = {r for rows, _ in table_layout().values() for r in rows}
     for table, (rows, actions) in table_layout().items():
-        extra = [r for r in our_rows if r not in rows]
+        extra = [r for r in our_rows if r not in paper_rows]
         for action in actions:
             lines += [f"## {table} — {action}", ""]
             header = [

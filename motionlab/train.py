@@ -128,21 +128,23 @@ def _describe(
     return results
 
 
-def record_folder(cfg: DictConfig) -> Path | None:
+def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
     """Where ``record=DIR`` keeps this job's results: ``DIR/<job name>``, the name a table
-    sweep gives the job's folder (``residual_sa/walking/seed0``)."""
+    sweep gives the job's folder (``residual_sa/walking/seed0``), or for a single run the
+    name the table sweep would give it."""
     if not cfg.get("record"):
         return None
     from hydra.core.hydra_config import HydraConfig
 
     hydra_cfg = HydraConfig.get()
-    if hydra_cfg.mode.name == "MULTIRUN" and not hydra_cfg.sweep.subdir[:1].isdigit():
-        name = hydra_cfg.sweep.subdir
+    if hydra_cfg.mode is not None and hydra_cfg.mode.name == "MULTIRUN":
+        name = str(hydra_cfg.sweep.subdir)
     else:
-        experiment = hydra_cfg.runtime.choices.get("experiment") or "run"
         trained_on = actions_of(cfg.data)
         name = job_name(
-            experiment, trained_on if isinstance(trained_on, str) else None, int(cfg.seed)
+            hydra_cfg.runtime.choices.get("experiment") or "run",
+            trained_on if isinstance(trained_on, str) and trained_on != "all" else None,
+            int(cfg.seed) if results.get("step") else None,  # baselines have no seed
         )
     return Path(to_absolute_path(str(cfg.record))) / name
 
@@ -154,7 +156,7 @@ def main(cfg: DictConfig) -> None:
     if not results:  # a data-parallel run's other processes
         return
     print_and_write(results, cfg.paths.run_dir)
-    record = record_folder(cfg)
+    record = record_folder(cfg, results)
     if record is not None:
         print_and_write(results, record, quiet=True)
 

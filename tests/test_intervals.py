@@ -14,19 +14,32 @@ from motionlab.evaluation.intervals import (
 )
 
 
-def test_a_95_percent_interval_covers_the_true_mean_about_95_percent_of_the_time() -> None:
-    """Gamma(shape 4, scale 0.25) errors: true mean 1.0, skewed like error samples."""
+def coverage(windows: int, trials: int = 400) -> tuple[float, float]:
+    """How often the interval holds the true mean 1.0 of Gamma(4, 0.25) errors, and its
+    mean width."""
     rng = np.random.default_rng(123)
     bootstrap = Bootstrap(resamples=500, seed=1)
-    trials, covered, widths = 400, 0, []
+    covered, widths = 0, []
     for trial in range(trials):
-        sample = rng.gamma(4.0, 0.25, size=(64, 1))
+        sample = rng.gamma(4.0, 0.25, size=(windows, 1))
         low, high = mean_interval(sample, bootstrap, np.random.default_rng(trial))[:, 0]
         covered += low <= 1.0 <= high
         widths.append(high - low)
-    assert 0.90 <= covered / trials <= 0.98
+    return covered / trials, float(np.mean(widths))
+
+
+def test_at_eight_windows_the_interval_is_narrow_as_documented() -> None:
+    """The percentile bootstrap's known small-sample narrowness, which the docs state."""
+    covered, _ = coverage(8)
+    assert 0.78 <= covered <= 0.91
+
+
+def test_a_95_percent_interval_covers_the_true_mean_about_95_percent_of_the_time() -> None:
+    """Gamma(shape 4, scale 0.25) errors: true mean 1.0, skewed like error samples."""
+    covered, width = coverage(64)
+    assert 0.90 <= covered <= 0.98
     # the normal-theory width for this sample size: 2 * 1.96 * sd / sqrt(n), sd = 0.5
-    assert np.mean(widths) == pytest.approx(2 * 1.96 * 0.5 / 8, rel=0.1)
+    assert width == pytest.approx(2 * 1.96 * 0.5 / 8, rel=0.1)
 
 
 def test_resamples_are_fixed_by_the_seed() -> None:
@@ -52,17 +65,21 @@ def test_pairing_removes_what_both_runs_share() -> None:
 
 def test_the_average_interval_brackets_the_average_and_narrows_with_actions() -> None:
     rng = np.random.default_rng(5)
-    actions = [rng.gamma(4.0, 0.25, size=(8, 1)) + k for k in range(4)]
+    actions = {f"a{k}": rng.gamma(4.0, 0.25, size=(8, 1)) + k for k in range(4)}
     low, high = average_interval(actions, Bootstrap())[:, 0]
-    average = np.mean([a.mean() for a in actions])
+    average = np.mean([a.mean() for a in actions.values()])
     assert low < average < high
-    one_low, one_high = mean_interval(actions[0], Bootstrap())[:, 0]
+    one_low, one_high = mean_interval(actions["a0"], Bootstrap())[:, 0]
     assert high - low < one_high - one_low
 
 
-def test_seeds_add_their_spread_to_the_interval() -> None:
+def test_seeds_add_their_spread_and_identical_seeds_add_nothing() -> None:
+    """Seeds share the windows: three identical seeds are one seed (the window interval's
+    width, not a third of its variance); seeds that differ widen it."""
     rng = np.random.default_rng(9)
-    windows = rng.gamma(4.0, 0.25, size=(8, 1))
+    windows = rng.gamma(4.0, 0.25, size=(64, 1))
+    one = mean_interval(windows, Bootstrap())
     same = seeds_interval([windows, windows, windows], Bootstrap())
+    assert (same[1] - same[0]) == pytest.approx(one[1] - one[0], rel=0.15)
     spread = seeds_interval([windows, windows + 0.5, windows - 0.5], Bootstrap())
-    assert (spread[1] - spread[0]) > (same[1] - same[0])
+    assert (spread[1] - spread[0]) > 2 * (same[1] - same[0])

@@ -144,6 +144,7 @@ def test_a_factory_function_and_its_declared_space() -> None:
     sys.modules[__name__].make_factory = make  # importable by dotted path
     model, input_size = build_forecaster({"_target_": f"{__name__}.make_factory"}, 69)
     assert input_size == 99 and model.in_features == 99
+    assert model.space == "euler"  # what evaluation reads from the instance
     model, input_size = build_forecaster({"_target_": "motionlab.models.Seq2SeqGRU"}, 69)
     assert input_size == 69
 

@@ -3,7 +3,7 @@
 # Tables 1 and 2 at 10,000 steps, seed 0, bf16-mixed, on the actions that have test
 # recordings in the shared partial release, and the baselines:
 #   python -m motionlab.train +table=record
-#   python -m motionlab.report results/ --out . --name RESULTS
+#   python -m motionlab.report results --markdown RESULTS.md
 # Jobs already in results/ are skipped, so the same command completes a record begun on
 # another machine; an interrupted job resumes from its last checkpoint in hydra.sweep.dir.
 # With the full release: hydra.sweeper.only_actions=null data.allow_missing=false.

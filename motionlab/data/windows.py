@@ -65,6 +65,12 @@ def all_window_starts(
     """(subaction, first frame) of every window at ``stride``, subaction 1 first."""
     if stride < 1:
         raise ConfigError(f"eval.stride must be a positive number of frames, got {stride}")
+    shortest = SOURCE_FRAMES + future_frames
+    if min(length_1, length_2) < shortest:
+        raise DataError(
+            f"a test recording has {min(length_1, length_2)} frames at 25 fps; the 'all' "
+            f"protocol needs {shortest} (50 observed + {future_frames} forecast)"
+        )
     return [
         (subaction, start)
         for subaction, length in ((1, length_1), (2, length_2))

@@ -7,11 +7,17 @@ interval; resampling the *same* windows for two runs gives their difference one.
 
 Resamples are drawn as multinomial counts (how often each window is picked), so a
 replicate's mean is one matrix product, for 8 windows or 4,000.
+
+The percentile bootstrap is narrow for very small samples: at the official protocol's 8
+windows per action its "95%" intervals cover the true mean of skewed error samples about
+85% of the time (``tests/test_intervals.py`` measures it); at 64 windows and more, about
+95%. Read 8-window intervals as a lower bound on the uncertainty.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import zlib
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,9 +31,10 @@ class Bootstrap:
     seed: int = 0
     level: float = 0.95
 
-    def rng(self, *stream: int) -> np.random.Generator:
-        """A generator for one cell: the same seed and stream give the same resamples."""
-        return np.random.default_rng([self.seed, *stream])
+    def rng(self, name: str = "") -> np.random.Generator:
+        """A generator for one cell, keyed by its name (an action): the same seed and name
+        give the same resamples, whatever else is evaluated beside it."""
+        return np.random.default_rng([self.seed, zlib.crc32(name.encode())])
 
     def describe(self) -> dict[str, object]:
         return {
@@ -54,43 +61,45 @@ def mean_interval(
     errors: np.ndarray, bootstrap: Bootstrap, rng: np.random.Generator | None = None
 ) -> np.ndarray:
     """Interval of the mean over windows: errors (windows, ...) -> (2, ...)."""
+    if len(errors) == 0:
+        raise ValueError("an interval needs at least one window")
     rng = rng or bootstrap.rng()
     weights = resample_weights(len(errors), bootstrap, rng)
     replicates = np.tensordot(weights, errors, axes=(1, 0))
     return percentile_interval(replicates, bootstrap.level)
 
 
-def average_interval(per_action: Sequence[np.ndarray], bootstrap: Bootstrap) -> np.ndarray:
+def average_interval(per_action: Mapping[str, np.ndarray], bootstrap: Bootstrap) -> np.ndarray:
     """Interval of the average over actions of their window means, windows resampled
-    within each action: a list of (windows_a, ...) -> (2, ...)."""
+    within each action: {action: (windows_a, ...)} -> (2, ...)."""
     replicates = [
-        np.tensordot(resample_weights(len(e), bootstrap, bootstrap.rng(k)), e, axes=(1, 0))
-        for k, e in enumerate(per_action)
+        np.tensordot(resample_weights(len(e), bootstrap, bootstrap.rng(a)), e, axes=(1, 0))
+        for a, e in per_action.items()
     ]
     return percentile_interval(np.mean(replicates, axis=0), bootstrap.level)
 
 
-def seeds_interval(per_seed: Sequence[np.ndarray], bootstrap: Bootstrap) -> np.ndarray:
-    """Interval over seeds and windows together: each replicate picks the seeds with
-    replacement, then each picked seed's windows with replacement; (windows, ...) per seed
-    -> (2, ...)."""
-    rng = bootstrap.rng(len(per_seed))
+def seeds_interval(
+    per_seed: Sequence[np.ndarray], bootstrap: Bootstrap, name: str = ""
+) -> np.ndarray:
+    """Interval over seeds and windows together. Every seed is scored on the same windows,
+    so each replicate draws one resample of the windows, applied to every seed, and picks
+    the seeds with replacement: (windows, ...) per seed -> (2, ...)."""
+    rng = bootstrap.rng(name)
     stacked = np.stack(per_seed)  # (seeds, windows, ...)
     seeds, windows = stacked.shape[:2]
+    weights = resample_weights(windows, bootstrap, rng)  # (resamples, windows)
+    means = np.einsum("rw,sw...->sr...", weights, stacked)  # each seed, each replicate
     picked = rng.integers(0, seeds, size=(bootstrap.resamples, seeds))
-    replicates = np.zeros((bootstrap.resamples, *stacked.shape[2:]))
-    for slot in range(seeds):  # each slot: a seed picked per replicate, its own window draw
-        weights = resample_weights(windows, bootstrap, rng)
-        means = np.einsum("rw,sw...->sr...", weights, stacked)  # (seeds, resamples, ...)
-        replicates += means[picked[:, slot], np.arange(bootstrap.resamples)]
-    return percentile_interval(replicates / seeds, bootstrap.level)
+    replicates = means[picked, np.arange(bootstrap.resamples)[:, None]].mean(axis=1)
+    return percentile_interval(replicates, bootstrap.level)
 
 
 def paired_difference(
-    a: np.ndarray, b: np.ndarray, bootstrap: Bootstrap
+    a: np.ndarray, b: np.ndarray, bootstrap: Bootstrap, name: str = ""
 ) -> tuple[np.ndarray, np.ndarray]:
     """Mean of ``b - a`` over the same windows and its paired-bootstrap interval."""
     if a.shape != b.shape:
         raise ValueError(f"paired runs need the same windows: shapes {a.shape} and {b.shape}")
     difference = b - a
-    return difference.mean(axis=0), mean_interval(difference, bootstrap)
+    return difference.mean(axis=0), mean_interval(difference, bootstrap, bootstrap.rng(name))

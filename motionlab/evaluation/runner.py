@@ -174,10 +174,10 @@ def window_intervals(
 ) -> dict[str, dict[str, list[float]]]:
     """{action or "average": {ms: [low, high]}} from each action's (windows, ms) errors."""
     intervals = {}
-    for k, (action, errors) in enumerate(at_ms.items()):
-        bounds = mean_interval(errors, bootstrap, bootstrap.rng(k))
+    for action, errors in at_ms.items():
+        bounds = mean_interval(errors, bootstrap, bootstrap.rng(action))
         intervals[action] = {str(m): bounds[:, i].tolist() for i, m in enumerate(reported)}
     if at_ms:
-        bounds = average_interval(list(at_ms.values()), bootstrap)
+        bounds = average_interval(at_ms, bootstrap)
         intervals["average"] = {str(m): bounds[:, i].tolist() for i, m in enumerate(reported)}
     return intervals

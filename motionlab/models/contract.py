@@ -41,9 +41,10 @@ Constructor
 and frame, in the model's space)
     Training minimises it.
 
-Checkpoints hold the model's config (``_target_`` and its keys), ``input_size`` and the
-state dict, together with the normalisation statistics, actions and label setting; a
-checkpoint of a model defined outside motionlab loads wherever its module is importable.
+Checkpoints hold the model's config (``_target_`` and its keys) and the state dict,
+together with the data's standardised width (from which ``input_size`` follows), the
+normalisation statistics, actions and label setting; a checkpoint of a model defined
+outside motionlab loads wherever its module is importable.
 """
 
 from __future__ import annotations
@@ -150,7 +151,8 @@ def build_forecaster(config: dict[str, Any], normalized_width: int) -> tuple[nn.
             f"model._target_={target}: cannot import it ({type(error).__name__}: {error}); "
             "is its module on PYTHONPATH?"
         ) from None
-    input_size = input_size_for(space_of(factory), normalized_width)
+    declared = space_of(factory)
+    input_size = input_size_for(declared, normalized_width)
     try:
         model = instantiate(config, input_size=input_size, _convert_="all")
     except InstantiationException as error:
@@ -164,5 +166,11 @@ def build_forecaster(config: dict[str, Any], normalized_width: int) -> tuple[nn.
         raise ConfigError(
             f"model._target_={target} built a {type(model).__name__}, not an nn.Module"
         )
-    space_of(model)
+    if not hasattr(model, "space"):  # a factory's plain module: the factory says its space
+        model.space = declared
+    if space_of(model) != declared:
+        raise ConfigError(
+            f"model._target_={target} declares space {declared!r} but built a model in "
+            f"{space_of(model)!r}: set the same `space` on the factory as on the model"
+        )
     return model, input_size

@@ -22,7 +22,7 @@ Two implementations compute the same numbers:
 
 ``"auto"`` (the default) picks the fused one for float32 weights on a CPU once its C++
 part builds, at batches up to ``FUSED_MAX_BATCH`` (training's 16, the official protocol's
-88 windows), and the reference everywhere else (CUDA, float64, no compiler, and the
+120 windows), and the reference everywhere else (CUDA, float64, no compiler, and the
 thousands of windows of the larger protocols, where the products dominate and the plain
 row-major layout is faster).
 """
