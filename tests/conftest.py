@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -49,3 +51,43 @@ def real_data() -> Path:
         places = ", ".join(str(p) for p in REAL_DATA_PLACES)
         pytest.skip(f"real Human3.6M data not found at any of {places} (set MOTIONLAB_H36M)")
     return REAL_DATA
+
+
+def run_module(
+    module: str, *arguments: str, cwd: Path | None = None, pythonpath: Path | None = None
+) -> subprocess.CompletedProcess:
+    """``python -m module arguments...`` as a user runs it, output captured."""
+    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    if pythonpath is not None:
+        env["PYTHONPATH"] = f"{pythonpath}{os.pathsep}{env.get('PYTHONPATH', '')}"
+    return subprocess.run(
+        [sys.executable, "-m", module, *arguments],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=900,
+        env=env,
+    )
+
+
+@pytest.fixture
+def cli():
+    """:func:`run_module`, for tests that drive the commands."""
+    return run_module
+
+
+@pytest.fixture
+def tiny_table(tmp_path: Path):
+    """A table preset with the given rows (Table 1's sweep settings), on Hydra's search
+    path: returns the overrides that select it."""
+
+    def make(rows: str) -> list[str]:
+        extra = tmp_path / "conf"
+        (extra / "table").mkdir(parents=True, exist_ok=True)
+        (extra / "table" / "tiny.yaml").write_text(
+            (REPO / "conf" / "table" / "table1.yaml").read_text().split("    rows:")[0]
+            + f"    rows: {rows}\n"
+        )
+        return [f"hydra.searchpath=[file://{extra}]", "+table=tiny"]
+
+    return make

@@ -13,28 +13,12 @@ from pathlib import Path
 
 import pytest
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
-
 pytestmark = pytest.mark.slow
 
 
-def tiny_table(tmp_path: Path) -> Path:
-    extra = tmp_path / "conf"
-    (extra / "table").mkdir(parents=True, exist_ok=True)
-    (extra / "table" / "tiny.yaml").write_text(
-        (CONF / "table" / "table1.yaml").read_text().split("    rows:")[0]
-        + "    rows: {residual_sa: [walking, eating]}\n"
-    )
-    return extra
-
-
-def sweep_command(tmp_path: Path, sweep_dir: Path, *extra: str) -> list[str]:
+def sweep(table: list[str], sweep_dir: Path, *extra: str) -> list[str]:
     return [
-        sys.executable,
-        "-m",
-        "motionlab.train",
-        f"hydra.searchpath=[file://{tiny_table(tmp_path)}]",
-        "+table=tiny",
+        *table,
         f"hydra.sweep.dir={sweep_dir}",
         "data.synthetic=true",
         "model.hidden_size=8",
@@ -42,11 +26,6 @@ def sweep_command(tmp_path: Path, sweep_dir: Path, *extra: str) -> list[str]:
         "eval_horizon_ms=400",
         *extra,
     ]
-
-
-def run(command: list[str]) -> subprocess.CompletedProcess:
-    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
-    return subprocess.run(command, capture_output=True, text=True, timeout=900, env=env)
 
 
 def results_of(sweep_dir: Path) -> dict[str, dict]:
@@ -61,25 +40,31 @@ def results_of(sweep_dir: Path) -> dict[str, dict]:
     [["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"], ["hydra/launcher=submitit_local"]],
     ids=["joblib", "submitit_local"],
 )
-def test_a_table_sweep_completes_with_a_launcher(tmp_path: Path, launcher: list[str]) -> None:
+def test_a_table_sweep_completes_with_a_launcher(
+    tmp_path: Path, cli, tiny_table, launcher: list[str]
+) -> None:
     pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
     pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
-    sweep = tmp_path / "sweep"
-    done = run(sweep_command(tmp_path, sweep, "trainer.max_steps=3", *launcher))
+    folder = tmp_path / "sweep"
+    table = tiny_table("{residual_sa: [walking, eating]}")
+    done = cli("motionlab.train", *sweep(table, folder, "trainer.max_steps=3", *launcher))
     assert done.returncode == 0, done.stderr[-3000:]
-    assert set(results_of(sweep)) == {"residual_sa/walking/seed0", "residual_sa/eating/seed0"}
+    assert set(results_of(folder)) == {"residual_sa/walking/seed0", "residual_sa/eating/seed0"}
 
 
-def test_a_killed_sweep_run_again_ends_as_an_uninterrupted_one(tmp_path: Path) -> None:
+def test_a_killed_sweep_run_again_ends_as_an_uninterrupted_one(
+    tmp_path: Path, cli, tiny_table
+) -> None:
     steps = ["trainer.max_steps=60", "trainer.val_check_interval=20"]
+    table = tiny_table("{residual_sa: [walking, eating]}")
     straight = tmp_path / "straight"
-    done = run(sweep_command(tmp_path, straight, *steps))
+    done = cli("motionlab.train", *sweep(table, straight, *steps))
     assert done.returncode == 0, done.stderr[-3000:]
 
     killed = tmp_path / "killed"
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
     process = subprocess.Popen(
-        sweep_command(tmp_path, killed, *steps),
+        [sys.executable, "-m", "motionlab.train", *sweep(table, killed, *steps)],
         env=env,
         start_new_session=True,
         stdout=subprocess.DEVNULL,
@@ -95,7 +80,7 @@ def test_a_killed_sweep_run_again_ends_as_an_uninterrupted_one(tmp_path: Path) -
     assert second.exists(), "the sweep ended before the second job checkpointed"
     assert not (second.parent.parent / "results.json").exists()
 
-    again = run(sweep_command(tmp_path, killed, *steps))
+    again = cli("motionlab.train", *sweep(table, killed, *steps))
     assert again.returncode == 0, again.stderr[-3000:]
     assert "resuming from" in again.stdout and "nothing to do" in again.stdout
     assert results_of(killed) == results_of(straight)

@@ -16,6 +16,14 @@ from motionlab.train import train
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 PRESETS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
+#: A table sweep's jobs made small: synthetic data, an 8-unit GRU, two steps.
+TINY_SWEEP = [
+    "data.synthetic=true",
+    "model.hidden_size=8",
+    "trainer.max_steps=2",
+    "trainer.enable_progress_bar=false",
+    "eval_horizon_ms=400",
+]
 
 
 def compose_train(*overrides: str, hydra: bool = False):
@@ -146,37 +154,14 @@ def test_report_command_writes_files(tmp_path: Path) -> None:
     assert header[:4] == ["table", "row", "action", "ms"]
 
 
-def test_a_table_sweep_runs_and_reports(tmp_path: Path) -> None:
+def test_a_table_sweep_runs_and_reports(tmp_path: Path, cli, tiny_table) -> None:
     """The real multirun: Hydra launches the sweeper's jobs, the report reads them."""
-    import os
-    import subprocess
-    import sys
-
-    extra = tmp_path / "conf"
-    (extra / "table").mkdir(parents=True)
-    (extra / "table" / "tiny.yaml").write_text(
-        (CONF / "table" / "table1.yaml").read_text().split("    rows:")[0]
-        + "    rows: {residual_sa: [walking, eating], residual_sup_ma: null}\n"
-    )
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "motionlab.train",
-            f"hydra.searchpath=[file://{extra}]",
-            "+table=tiny",
-            "hydra.sweeper.only_actions=[walking]",
-            f"paths.output_dir={tmp_path}",
-            "data.synthetic=true",
-            "model.hidden_size=8",
-            "trainer.max_steps=2",
-            "trainer.enable_progress_bar=false",
-            "eval_horizon_ms=400",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        env={**os.environ, "PYTHONWARNINGS": "ignore"},
+    done = cli(
+        "motionlab.train",
+        *tiny_table("{residual_sa: [walking, eating], residual_sup_ma: null}"),
+        "hydra.sweeper.only_actions=[walking]",
+        f"paths.output_dir={tmp_path}",
+        *TINY_SWEEP,
     )
     assert done.returncode == 0, done.stderr[-3000:]
     found = sorted(tmp_path.rglob("results.json"))
@@ -197,42 +182,20 @@ def test_a_table_sweep_runs_and_reports(tmp_path: Path) -> None:
     assert f"| Residual (SA) | {ours} |" in (sweep_dir / "report.md").read_text()
 
 
-def test_a_record_is_completed_job_by_job(tmp_path: Path) -> None:
+def test_a_record_is_completed_job_by_job(tmp_path: Path, cli, tiny_table) -> None:
     """record=DIR keeps each job's results by name; a re-run launches only the jobs the
     record lacks, ``limit`` at a time."""
-    import os
-    import subprocess
-    import sys
-
-    extra = tmp_path / "conf"
-    (extra / "table").mkdir(parents=True)
-    (extra / "table" / "tiny.yaml").write_text(
-        (CONF / "table" / "table1.yaml").read_text().split("    rows:")[0]
-        + "    rows: {residual_sa: [walking, eating]}\n"
-    )
     record = tmp_path / "record"
+    table = tiny_table("{residual_sa: [walking, eating]}")
 
     def sweep() -> set[str]:
-        done = subprocess.run(
-            [
-                sys.executable,
-                "-m",
-                "motionlab.train",
-                f"hydra.searchpath=[file://{extra}]",
-                "+table=tiny",
-                "hydra.sweeper.limit=1",
-                f"record={record}",
-                f"hydra.sweep.dir={tmp_path / 'sweep'}",
-                "data.synthetic=true",
-                "model.hidden_size=8",
-                "trainer.max_steps=2",
-                "trainer.enable_progress_bar=false",
-                "eval_horizon_ms=400",
-            ],
-            capture_output=True,
-            text=True,
-            timeout=600,
-            env={**os.environ, "PYTHONWARNINGS": "ignore"},
+        done = cli(
+            "motionlab.train",
+            *table,
+            "hydra.sweeper.limit=1",
+            f"record={record}",
+            f"hydra.sweep.dir={tmp_path / 'sweep'}",
+            *TINY_SWEEP,
         )
         assert done.returncode == 0, done.stderr[-3000:]
         return {str(f.parent.relative_to(record)) for f in record.rglob("results.json")}

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import subprocess
 import sys
 import textwrap
 from pathlib import Path
@@ -54,28 +52,14 @@ class DampedVelocity(nn.Module):
 '''
 
 
-def run(module: str, *overrides: str, cwd: Path, pythonpath: Path | None = None):
-    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
-    if pythonpath is not None:
-        env["PYTHONPATH"] = f"{pythonpath}{os.pathsep}{env.get('PYTHONPATH', '')}"
-    return subprocess.run(
-        [sys.executable, "-m", module, *overrides],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=600,
-    )
-
-
 def only_results(folder: Path) -> dict:
     [found] = list(folder.rglob("results.json"))
     return json.loads(found.read_text())
 
 
-def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path) -> None:
+def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path, cli) -> None:
     out = tmp_path / "outputs"
-    done = run(
+    done = cli(
         "motionlab.train",
         "model=velocity_mlp",
         "optim=adam",
@@ -89,7 +73,7 @@ def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path) -> None:
     assert trained["config"]["optim"]["optimizer"]["_target_"] == "torch.optim.Adam"
     [checkpoint] = list((out / "train").rglob("last.ckpt"))
 
-    done = run(
+    done = cli(
         "motionlab.evaluate",
         f"ckpt={checkpoint}",
         "data.synthetic=true",
@@ -102,7 +86,7 @@ def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path) -> None:
     # the checkpoint's evaluation is the training run's final evaluation
     assert evaluated["actions"]["walking"] == pytest.approx(trained["actions"]["walking"])
 
-    done = run("motionlab.report", str(out), cwd=tmp_path)
+    done = cli("motionlab.report", str(out), cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
     with (out / "report.csv").open() as handle:
         rows = [r for r in csv.DictReader(handle) if r["row"] == "velocity_mlp_10"]
@@ -110,12 +94,12 @@ def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path) -> None:
     assert float(walking_80["ours"]) == pytest.approx(trained["actions"]["walking"]["80"], abs=1e-4)
 
 
-def test_a_model_from_the_users_own_module(tmp_path: Path) -> None:
+def test_a_model_from_the_users_own_module(tmp_path: Path, cli) -> None:
     """Not in the package, no base class, raw exp-map space: the framework converts."""
     (tmp_path / "userpkg").mkdir()
     (tmp_path / "userpkg" / "__init__.py").write_text(textwrap.dedent(USER_MODULE))
     out = tmp_path / "outputs"
-    done = run(
+    done = cli(
         "motionlab.train",
         "model=custom",
         "model._target_=userpkg.DampedVelocity",
@@ -176,12 +160,12 @@ def test_a_wrong_space_or_constructor_is_a_config_error() -> None:
     ],
 )
 def test_a_bad_value_is_one_line_and_writes_nothing(
-    tmp_path: Path, module: str, override: str, named: str
+    tmp_path: Path, cli, module: str, override: str, named: str
 ) -> None:
     corrupt = tmp_path / "broken.ckpt"
     corrupt.write_bytes(b"PK\x03\x04 this is not a checkpoint")
     out = tmp_path / "outputs"
-    done = run(
+    done = cli(
         module,
         "data=synthetic",
         f"paths.output_dir={out}",
