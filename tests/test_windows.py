@@ -69,6 +69,16 @@ def test_all_takes_every_window_at_the_stride(stride: int, frames: int) -> None:
         assert len(mine) == last // stride + 1
 
 
+def test_all_counts_a_known_case() -> None:
+    """300 frames, 25 forecast, stride 10: starts 0, 10, ..., 220 (225 is the last start
+    with the whole horizon recorded): 23 windows; 251 frames: 0..170, 18 windows."""
+    from motionlab.data.windows import protocol_window_starts
+
+    starts = protocol_window_starts("all", 300, 251, 25, 10)
+    assert sum(k == 1 for k, _ in starts) == 23 and sum(k == 2 for k, _ in starts) == 18
+    assert starts[22] == (1, 220) and starts[-1] == (2, 170)
+
+
 def test_protocol_windows_are_cut_where_their_starts_say() -> None:
     seq1 = np.arange(300, dtype=np.float32)[:, None].repeat(3, 1)
     seq2 = -np.arange(251, dtype=np.float32)[:, None].repeat(3, 1)
