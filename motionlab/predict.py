@@ -30,7 +30,7 @@ from motionlab.data.reader import parse_sequence
 from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.errors import ConfigError
 from motionlab.evaluate import load_checkpoint
-from motionlab.models.contract import space_of
+from motionlab.models.contract import device_of, space_of
 from motionlab.spaces import to_model_space
 
 
@@ -62,8 +62,7 @@ class Predictor:
 
     @property
     def device(self) -> torch.device:
-        weight = next(iter(self.model.parameters()), None)
-        return weight.device if weight is not None else torch.device("cpu")
+        return device_of(self.model)
 
     @torch.no_grad()
     def __call__(

@@ -25,7 +25,7 @@ from motionlab.evaluate import load_forecaster
 from motionlab.evaluation.kinematics import euler_positions
 from motionlab.evaluation.protocol import to_euler
 from motionlab.evaluation.runner import euler_forecaster
-from motionlab.models.contract import model_name
+from motionlab.models.contract import device_of, model_name
 from motionlab.plots import save_animation, save_strip
 from motionlab.validate import EVALUATE_RULES, check
 
@@ -51,10 +51,8 @@ def forecast_positions(
     count = len(data.test_window_starts(action, frames, protocol, stride))
     if not 0 <= window < count:
         raise ConfigError(f"window={window}: {protocol} has windows 0..{count - 1} of {action}")
-    weight = next(iter(model.parameters()), None)
-    device = weight.device if weight is not None else torch.device("cpu")
     windows = torch.from_numpy(data.test_windows(action, frames, protocol, stride))
-    windows = windows[window : window + 1].to(device)
+    windows = windows[window : window + 1].to(device_of(model))
     window = 0
     observed = windows[:, :SOURCE_FRAMES]
     predicted = euler_forecaster(model.eval(), data.normalization)(observed, frames)

@@ -24,7 +24,7 @@ from motionlab.evaluation.protocol import (
     pick_ms,
     window_errors,
 )
-from motionlab.models.contract import model_name, space_of
+from motionlab.models.contract import device_of, model_name, space_of
 from motionlab.spaces import euler_poses, to_model_space
 
 
@@ -95,7 +95,7 @@ def evaluate_model(
     frames = horizon_ms // FRAME_MS
     bootstrap = bootstrap or Bootstrap()
     model.eval()
-    device = next(iter(model.parameters()), torch.empty(0)).device
+    device = device_of(model)
     reported = [m for m in ms if m <= horizon_ms]
     forecast = euler_forecaster(model, data.normalization)
     results: dict[str, Any] = {

@@ -114,6 +114,12 @@ def model_name(model: nn.Module) -> str:
     return str(getattr(model, "name", None) or type(model).__name__)
 
 
+def device_of(model: nn.Module) -> torch.device:
+    """Where a model's weights are (the CPU for a model without any)."""
+    weight = next(iter(model.parameters()), None)
+    return weight.device if weight is not None else torch.device("cpu")
+
+
 def model_loss(model: nn.Module, predicted: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
     loss = getattr(model, "loss", None)
     return loss(predicted, targets) if callable(loss) else F.mse_loss(predicted, targets)
