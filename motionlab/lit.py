@@ -51,10 +51,14 @@ class MotionForecaster(L.LightningModule):
 
     def training_step(self, batch: torch.Tensor, batch_idx: int) -> torch.Tensor:
         frames = to_model_space(batch, self.space, self.normalization).to(batch.dtype)
-        observed, targets = frames[:, :SOURCE_FRAMES], frames[:, SOURCE_FRAMES:]
-        predicted = self.model(observed, targets.shape[1], targets=targets)
-        # by default over every output column (label columns too, as the official loss)
-        loss = model_loss(self.model, predicted, targets)
+        own_loss = getattr(self.model, "training_loss", None)
+        if callable(own_loss):  # a model with its own training objective (next-frame models)
+            loss = own_loss(frames)
+        else:
+            observed, targets = frames[:, :SOURCE_FRAMES], frames[:, SOURCE_FRAMES:]
+            predicted = self.model(observed, targets.shape[1], targets=targets)
+            # by default over every output column (label columns too, as the official loss)
+            loss = model_loss(self.model, predicted, targets)
         # averaged over the processes of a data-parallel run: the global batch's loss
         self.log("train/loss", loss, on_step=True, on_epoch=False, prog_bar=True, sync_dist=True)
         return loss

@@ -101,3 +101,41 @@ def test_they_forecast_by_feeding_back_their_predictions(model) -> None:
         first, state = model.step(observed[:, t], state)
     second, _ = model.step(first, state)
     assert torch.allclose(forecast[:, 0], first) and torch.allclose(forecast[:, 1], second)
+
+
+def test_the_noise_schedule_of_the_authors() -> None:
+    from motionlab.callbacks import noise_at
+
+    expected = {0: 1e-5, 249: 1e-5, 250: 0.01, 499: 0.01, 500: 0.05, 1000: 0.1, 1300: 0.2}
+    expected |= {1999: 0.2, 2000: 0.3, 2500: 0.5, 3299: 0.5, 3300: 0.7, 15000: 0.7}
+    assert {k: noise_at(k) for k in expected} == expected
+
+
+def test_input_noise_hits_half_of_the_frames_every_column() -> None:
+    torch.manual_seed(0)
+    model = LSTM3LR(54, 8)
+    model.input_noise_std = 0.3
+    frames = torch.zeros(200, 150, 54)
+    noisy = model.noisy(frames)
+    hit = (noisy != 0).any(dim=-1)
+    assert hit.float().mean().item() == pytest.approx(0.5, abs=0.01)
+    assert bool((noisy[hit] != 0).all())  # a chosen frame is noisy in every column
+    assert noisy[hit].std().item() == pytest.approx(0.3, rel=0.02)
+    model.input_noise_std = 0.0
+    assert torch.equal(model.noisy(frames), frames)
+
+
+@pytest.mark.parametrize("model", [ERD(6, 8, 10, (8, 6)), LSTM3LR(6, 10)])
+def test_truncated_backpropagation_skips_the_first_steps(model) -> None:
+    """150 input frames, truncation 100: no gradient flows back into the first 50 steps
+    (their inputs, and through them the recurrent weights' first uses)."""
+    torch.manual_seed(0)
+    window = torch.randn(3, 151, 6, requires_grad=True)
+    model.training_loss(window).backward()
+    reached = window.grad.abs().sum(dim=(0, 2))
+    assert torch.all(reached[:50] == 0) and torch.all(reached[51:] > 0)
+    model.truncate = None  # without truncation the early inputs get gradient too
+    window.grad = None
+    model.training_loss(window).backward()
+    assert torch.all(window.grad.abs().sum(dim=(0, 2))[:50] > 0)
+    model.truncate = 100

@@ -41,6 +41,11 @@ Constructor
 and frame, in the model's space)
     Training minimises it.
 
+``training_loss(window)`` (optional)
+    A model with its own training objective gets each whole training window, (B, frames,
+    input_size) in its space, and returns the loss to minimise, instead of the
+    forecast-the-last-frames loss above (the next-frame prior-work models use it).
+
 Checkpoints hold the model's config (``_target_`` and its keys) and the state dict,
 together with the data's standardised width (from which ``input_size`` follows), the
 normalisation statistics, actions and label setting; a checkpoint of a model defined
