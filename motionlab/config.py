@@ -43,6 +43,17 @@ def data_arguments(cfg: DictConfig) -> dict[str, Any]:
         "one_hot": bool(cfg.one_hot),
         "allow_missing": bool(cfg.allow_missing),
         "cache_dir": to_absolute_path(str(cfg.cache_dir)) if cfg.cache_dir else None,
+        "both_phases": bool(cfg.get("both_phases", False)),
+    }
+
+
+def window_arguments(cfg: DictConfig) -> dict[str, Any]:
+    """How a ``data=...`` group cuts training windows (the data module's other options)."""
+    frames = cfg.get("window_frames")
+    return {
+        "windows": str(cfg.get("windows", "random")),
+        "window_frames": None if frames is None else int(frames),
+        "window_stride": int(cfg.get("window_stride", 100)),
     }
 
 

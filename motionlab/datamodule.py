@@ -11,8 +11,9 @@ from torch.utils.data import DataLoader
 from motionlab.data.dataset import MotionData, load_motion_data
 from motionlab.data.h36m import FRAME_MS
 from motionlab.data.normalization import Normalization
-from motionlab.data.sampling import TrainingWindows
+from motionlab.data.sampling import StridedWindows, TrainingWindows
 from motionlab.data.windows import SOURCE_FRAMES
+from motionlab.errors import ConfigError
 
 
 class MotionDataModule(L.LightningDataModule):
@@ -31,6 +32,10 @@ class MotionDataModule(L.LightningDataModule):
         seed: int = 0,
         num_workers: int = 0,
         normalization: Normalization | None = None,
+        both_phases: bool = False,
+        windows: str = "random",
+        window_frames: int | None = None,
+        window_stride: int = 100,
     ) -> None:
         super().__init__()
         self.path, self.actions, self.one_hot = path, actions, one_hot
@@ -39,6 +44,9 @@ class MotionDataModule(L.LightningDataModule):
         self.eval_frames = eval_horizon_ms // FRAME_MS
         self.batch_size, self.seed, self.num_workers = batch_size, seed, num_workers
         self.normalization = normalization
+        self.both_phases, self.windows = both_phases, windows
+        self.window_frames = window_frames or SOURCE_FRAMES + self.target_frames
+        self.window_stride = window_stride
         self.data: MotionData | None = None
 
     def prepare_data(self) -> None:
@@ -54,6 +62,7 @@ class MotionDataModule(L.LightningDataModule):
                 self.allow_missing,
                 self.cache_dir,
                 normalization=self.normalization,
+                both_phases=self.both_phases,
             )
         return self.data
 
@@ -61,12 +70,24 @@ class MotionDataModule(L.LightningDataModule):
         self.load()
 
     def train_dataloader(self) -> DataLoader:
+        trainer = self.trainer
+        if self.windows == "strided":  # the prior-work set-up: epochs of shuffled windows
+            if trainer is not None and trainer.world_size > 1:
+                raise ConfigError("data.windows=strided runs in one process (no DDP)")
+            return DataLoader(
+                StridedWindows(
+                    self.load().training_sequences(), self.window_frames, self.window_stride
+                ),
+                batch_size=self.batch_size,
+                shuffle=True,
+                generator=torch.Generator().manual_seed(self.seed),
+                num_workers=self.num_workers,
+            )
         # Resuming: Lightning restores the step before asking for this loader, so the stream
         # continues with the batch of the next step.
-        trainer = self.trainer
         stream = TrainingWindows(
-            list(self.load().train.values()),
-            SOURCE_FRAMES + self.target_frames,
+            self.load().training_sequences(),
+            self.window_frames,
             self.batch_size,
             self.seed,
             start_step=trainer.global_step if trainer is not None else 0,

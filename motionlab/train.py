@@ -26,7 +26,13 @@ from hydra.utils import instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.checkpoint_io import AtomicCheckpointIO
-from motionlab.config import actions_of, data_arguments, eval_arguments, friendly_errors
+from motionlab.config import (
+    actions_of,
+    data_arguments,
+    eval_arguments,
+    friendly_errors,
+    window_arguments,
+)
 from motionlab.datamodule import MotionDataModule
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
@@ -41,6 +47,7 @@ def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
     """The data module and the LightningModule that ``cfg`` describes."""
     datamodule = MotionDataModule(
         **data_arguments(cfg.data),
+        **window_arguments(cfg.data),
         horizon_ms=int(cfg.data.horizon_ms),
         eval_horizon_ms=int(cfg.eval_horizon_ms),
         batch_size=int(cfg.batch_size),

@@ -73,3 +73,31 @@ def test_data_parallel_processes_share_the_global_batch() -> None:
 def test_a_global_batch_must_split_evenly() -> None:
     with pytest.raises(DataError, match="batch_size=16 does not split evenly over 3"):
         TrainingWindows([np.zeros((300, 4), np.float32)], 60, 16, seed=0, world_size=3)
+
+
+def test_strided_windows_are_every_window_from_16_at_the_stride() -> None:
+    from motionlab.data.sampling import StridedWindows
+
+    sequences = [
+        np.arange(400, dtype=np.float32)[:, None],
+        np.arange(200, dtype=np.float32)[:, None],
+    ]
+    windows = StridedWindows(sequences, window_frames=151, stride=100)
+    # 400 frames: starts 16, 116, 216 (316 + 151 > 400); 200 frames: only 16
+    assert windows.starts == [(0, 16), (0, 116), (0, 216), (1, 16)]
+    assert torch.equal(windows[2][:, 0], torch.arange(216, 367, dtype=torch.float32))
+
+
+def test_both_phases_add_the_odd_frames_of_each_training_recording(synthetic_folder) -> None:
+    from motionlab.data import load_motion_data
+    from motionlab.data.reader import parse_sequence
+
+    data = load_motion_data(synthetic_folder, actions=["walking"], both_phases=True)
+    assert len(data.training_sequences()) == 2 * len(data.train)
+    [(sequence, odd)] = [(s, x) for s, x in data.train_second_phase.items() if s.subject == 1][:1]
+    raw = parse_sequence(
+        (synthetic_folder / "S1" / f"walking_{sequence.subaction}.txt").read_bytes(),
+        "test",
+    )
+    assert np.allclose(odd, data.normalization.normalize(raw[1::2]))
+    assert np.allclose(data.train[sequence], data.normalization.normalize(raw[::2]))

@@ -33,7 +33,7 @@ def compose_train(*overrides: str, hydra: bool = False):
 
 def test_every_paper_row_has_a_preset() -> None:
     rows = {compose_train(f"experiment={p}").row for p in PRESETS}
-    ours = {r for r in table_layout()["Table 1"][0] if r not in ("ERD", "LSTM-3LR", "SRNN")}
+    ours = {r for r in table_layout()["Table 1"][0] if r != "SRNN"}
     assert rows == ours
 
 
@@ -79,7 +79,7 @@ def test_every_preset_runs_a_few_steps(tmp_path: Path, preset: str) -> None:
     assert results["actions"]
 
 
-@pytest.mark.parametrize(("table", "jobs"), [("table1", 18), ("table2", 15), ("all", 29)])
+@pytest.mark.parametrize(("table", "jobs"), [("table1", 26), ("table2", 15), ("all", 37)])
 def test_sweeps_expand_to_the_tables_jobs(table: str, jobs: int) -> None:
     sweeper = compose_train(f"+table={table}", hydra=True).hydra.sweeper
     assert sweeper._target_.endswith("TableSweeper")
@@ -89,7 +89,7 @@ def test_sweeps_expand_to_the_tables_jobs(table: str, jobs: int) -> None:
 def test_seeds_multiply_trained_rows_only() -> None:
     sweeper = compose_train("+table=table1", hydra=True).hydra.sweeper
     jobs = table_jobs(sweeper.rows, 3, list(sweeper.unseeded), None)
-    assert len(jobs) == 3 + 3 * (3 * 4 + 3)
+    assert len(jobs) == 3 + 3 * (5 * 4 + 3)
     assert ["experiment=zero_velocity", "hydra.sweep.subdir='zero_velocity'"] in jobs
     assert [
         "experiment=residual_sa",
@@ -98,7 +98,7 @@ def test_seeds_multiply_trained_rows_only() -> None:
         "hydra.sweep.subdir='residual_sa/eating/seed2'",
     ] in jobs
     walking = table_jobs(sweeper.rows, 1, list(sweeper.unseeded), ["walking"])
-    assert len(walking) == 3 + 3 + 3
+    assert len(walking) == 5 + 3 + 3
 
 
 def fake_results(folder: Path, row: str, trained_on: str, values: dict[str, float], seed=0):

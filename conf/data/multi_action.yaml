@@ -5,3 +5,7 @@ one_hot: true          # supervised multi-action: append the action label; false
 allow_missing: false   # true: skip absent recordings with one warning, list unevaluable actions
 cache_dir: null        # parsed-array cache; null = $MOTIONLAB_CACHE or ~/.cache/motionlab
 synthetic: false       # true: generated sequences in the release format instead (see data=synthetic)
+windows: random        # training windows: random (the paper's endless stream) or strided (epochs, prior work)
+window_frames: null    # frames per training window; null: 50 observed + the loss horizon
+window_stride: 100     # strided: frames between window starts
+both_phases: false     # true: also train on each recording's other 25 fps phase (prior work)

@@ -8,6 +8,8 @@ hydra:
   mode: MULTIRUN
   sweeper:
     rows:
+      erd: [walking, eating, smoking, discussion]
+      lstm3lr: [walking, eating, smoking, discussion]
       zero_velocity: null
       running_average_2: null
       running_average_4: null

@@ -38,6 +38,8 @@ class TableSweeperConf:
     only_actions: list[str] | None = None
     #: launch at most this many jobs (after skipping recorded ones); null: all
     limit: int | None = None
+    #: rows of the table to leave out
+    skip_rows: list[str] = field(default_factory=list)
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="table", node=TableSweeperConf)
@@ -82,11 +84,13 @@ class TableSweeper(BasicSweeper):
         unseeded: list[str] | None = None,
         only_actions: list[str] | None = None,
         limit: int | None = None,
+        skip_rows: list[str] | None = None,
     ) -> None:
         super().__init__(max_batch_size=max_batch_size, params=params)
         self.limit = limit
+        skipped = set(skip_rows or [])
         self.jobs = table_jobs(
-            dict(rows or {}),
+            {row: actions for row, actions in (rows or {}).items() if row not in skipped},
             seeds,
             list(unseeded or []),
             None if only_actions is None else list(only_actions),

@@ -6,7 +6,7 @@ append the one-hot action label when asked."""
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -41,6 +41,13 @@ class MotionData:
     train: dict[SequenceId, np.ndarray]
     test: dict[SequenceId, np.ndarray]
     missing: list[SequenceId]
+    #: the training recordings' other 25 fps phase (50 Hz frames 1, 3, 5, ...), when asked
+    train_second_phase: dict[SequenceId, np.ndarray] = field(default_factory=dict)
+
+    def training_sequences(self) -> list[np.ndarray]:
+        """Every training sequence: each recording's 25 fps frames, and its second phase
+        when it was loaded."""
+        return [*self.train.values(), *self.train_second_phase.values()]
 
     @property
     def width(self) -> int:
@@ -90,8 +97,12 @@ def load_motion_data(
     cache_dir: str | os.PathLike[str] | None = None,
     normalization: Normalization | None = None,
     with_train: bool = True,
+    both_phases: bool = False,
 ) -> MotionData:
     """Read, subsample to 25 fps and standardise the recordings of the actions in use.
+
+    ``both_phases`` also keeps each training recording's other phase of the 2x subsampling
+    (50 Hz frames 1, 3, 5, ...), as a second sequence, as the prior-work code trained.
 
     Statistics come from the training recordings unless given (a checkpoint carries its
     own, so evaluating a trained model reads only the test subject).
@@ -106,8 +117,8 @@ def load_motion_data(
             raise DataError(f"{recordings.source}: no training recordings to compute statistics")
         normalization = _training_statistics(recordings, raw_train, cache_dir)
 
-    def prepare(sequence: SequenceId, raw: np.ndarray) -> np.ndarray:
-        frames = normalization.normalize(raw[::2])
+    def prepare(sequence: SequenceId, raw: np.ndarray, phase: int = 0) -> np.ndarray:
+        frames = normalization.normalize(raw[phase::2])
         if not one_hot:
             return frames
         label = np.zeros((len(frames), len(actions)), dtype=np.float32)
@@ -124,6 +135,11 @@ def load_motion_data(
             s: prepare(s, x) for s, x in recordings.sequences.items() if s.subject == TEST_SUBJECT
         },
         missing=recordings.missing,
+        train_second_phase=(
+            {s: prepare(s, x, phase=1) for s, x in raw_train.items()}
+            if with_train and both_phases
+            else {}
+        ),
     )
 
 

@@ -14,7 +14,7 @@ from itertools import count
 
 import numpy as np
 import torch
-from torch.utils.data import IterableDataset, get_worker_info
+from torch.utils.data import Dataset, IterableDataset, get_worker_info
 
 from motionlab.data.windows import SKIP_FRAMES
 from motionlab.errors import DataError
@@ -77,3 +77,32 @@ class TrainingWindows(IterableDataset):
         offset, stride = (worker.id, worker.num_workers) if worker else (0, 1)
         for step in count(self.start_step + offset, stride):
             yield self.batch(step)
+
+
+class StridedWindows(Dataset):
+    """Every window of ``window_frames`` frames starting at 16, 16 + stride, ... of every
+    sequence: the prior-work code's training set, which a shuffling loader reorders each
+    epoch."""
+
+    def __init__(
+        self, sequences: Sequence[np.ndarray], window_frames: int, stride: int = 100
+    ) -> None:
+        self.sequences = [torch.from_numpy(np.ascontiguousarray(s)) for s in sequences]
+        self.window_frames = window_frames
+        self.starts = [
+            (k, start)
+            for k, sequence in enumerate(sequences)
+            for start in range(SKIP_FRAMES, len(sequence) - window_frames + 1, stride)
+        ]
+        if not self.starts:
+            raise DataError(
+                f"no training recording has the {SKIP_FRAMES + window_frames} frames at 25 fps "
+                "a window needs"
+            )
+
+    def __len__(self) -> int:
+        return len(self.starts)
+
+    def __getitem__(self, index: int) -> torch.Tensor:
+        k, start = self.starts[index]
+        return self.sequences[k][start : start + self.window_frames]

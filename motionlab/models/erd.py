@@ -8,10 +8,10 @@ authors' code builds it for Human3.6M (Table 1's "ERD" row):
 LSTMs with peepholes (:mod:`motionlab.models.lstm`); all weights uniform in ±0.05,
 biases 0. It predicts the next frame from each frame (:mod:`motionlab.models.next_frame`).
 
-This is the architecture. Its authors' training regime (150-frame next-frame windows of
-both 25 fps phases, scheduled input noise, momentum 0.99, truncated back-propagation) is
-not configured yet: ``model=erd`` trains it with the seq2seq loop's windows, loss and
-optimiser, which is not how Table 1's "ERD" row was trained.
+Its authors' training regime is ``experiment=erd`` (150-frame next-frame windows of both
+25 fps phases, scheduled input noise, momentum 0.99 in their form, truncated
+back-propagation: ``conf/experiment/erd.yaml``); ``model=erd`` alone trains it with the
+seq2seq loop's windows and optimiser.
 """
 
 from __future__ import annotations

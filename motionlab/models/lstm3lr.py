@@ -7,10 +7,10 @@ authors' code builds it for Human3.6M (Table 1's "LSTM-3LR" row):
 LSTMs with peepholes (:mod:`motionlab.models.lstm`); weights uniform in ±0.05, biases 0.
 It predicts the next frame from each frame (:mod:`motionlab.models.next_frame`).
 
-This is the architecture. Its authors' training regime (150-frame next-frame windows of
-both 25 fps phases, scheduled input noise, momentum 0.99, truncated back-propagation) is
-not configured yet: ``model=lstm3lr`` trains it with the seq2seq loop's windows, loss and
-optimiser, which is not how Table 1's "LSTM-3LR" row was trained.
+Its authors' training regime is ``experiment=lstm3lr`` (150-frame next-frame windows of both
+25 fps phases, scheduled input noise, momentum 0.99 in their form, truncated
+back-propagation: ``conf/experiment/lstm3lr.yaml``); ``model=lstm3lr`` alone trains it with the
+seq2seq loop's windows and optimiser.
 """
 
 from __future__ import annotations
