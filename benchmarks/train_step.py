@@ -6,7 +6,8 @@
     python benchmarks/train_step.py --compile       # also try torch.compile
 
 Variants: the plain nn.GRUCell loop a straightforward port writes (the reference for
-every ratio); the project's Seq2SeqGRU in fp32 and under bf16 autocast; optionally
+every ratio); the project's Seq2SeqGRU in fp32 (its default, fused GRU, and
+``impl=reference``) and under bf16 autocast; optionally
 torch.compile of it and the LightningModule inside a Trainer (timed after the others).
 Every variant does one full training step (forward over 49 encoder + 10 decoder steps,
 MSE loss, backward, global-norm clip 5, SGD) on the same random windows, in this process,

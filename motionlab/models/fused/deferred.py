@@ -109,7 +109,7 @@ class DeferredWeight:
     :meth:`grad_slots` in its backward, as :mod:`motionlab.models.fused.step` does.
     """
 
-    @torch.compiler.disable  # see gru_step.tf_gru_step
+    @torch.compiler.disable  # see step.tf_gru_step
     def __init__(self, weight: torch.Tensor, uses: int = 1, autocast: bool = True) -> None:
         device = weight.device.type
         self.dtype = (
@@ -190,7 +190,7 @@ class _DeferredLinear(Function):
         return d_x, None, d_bias, None
 
 
-@torch.compiler.disable  # see gru_step.tf_gru_step
+@torch.compiler.disable  # see step.tf_gru_step
 def deferred_linear(x: torch.Tensor, weight: DeferredWeight, bias: torch.Tensor) -> torch.Tensor:
     """``W @ x + b`` for feature-major (in, B) ``x``, in the weight's compute precision:
     a layer applied once per decoder step, its weight gradient one product per sequence
