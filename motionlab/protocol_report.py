@@ -25,6 +25,7 @@ from motionlab.evaluation.intervals import (
     seeds_interval,
 )
 from motionlab.evaluation.protocol import METRICS, frame_of_ms
+from motionlab.evaluation.results import counts_for, paper_row
 
 log = logging.getLogger(__name__)
 
@@ -78,18 +79,18 @@ def per_window_views(results: dict[str, Any]) -> dict[str, dict[str, dict[str, n
 
 
 def gather_protocols(
-    runs: Sequence[dict[str, Any]], row_of: Any
+    runs: Sequence[dict[str, Any]],
 ) -> dict[tuple[str, str, str, str], ProtocolCell]:
     """{(protocol, metric, row, action): cell} over every run that kept per-window errors;
     a single-action run counts only for its own action."""
     cells: dict[tuple[str, str, str, str], ProtocolCell] = {}
     for results in runs:
         ms = [int(m) for m in results["ms"]]
-        row, trained_on = row_of(results), results.get("trained_on", "all")
+        row = paper_row(results)
         for protocol, metrics in per_window_views(results).items():
             for metric, actions in metrics.items():
                 for action, errors in actions.items():
-                    if isinstance(trained_on, str) and trained_on not in ("all", action):
+                    if not counts_for(results, action):
                         continue
                     key = (protocol, metric, row, action)
                     cell = cells.setdefault(key, ProtocolCell(action, ms))
@@ -128,11 +129,11 @@ def averages(
 
 
 def protocol_sections(
-    runs: Sequence[dict[str, Any]], row_of: Any, bootstrap: Bootstrap
+    runs: Sequence[dict[str, Any]], bootstrap: Bootstrap
 ) -> tuple[list[str], list[list[str]], dict]:
     """Markdown lines, CSV rows (protocol, metric, row, action, ms, mean, low, high) and the
     averages (for the figure) of every protocol present in ``runs``."""
-    cells = gather_protocols(runs, row_of)
+    cells = gather_protocols(runs)
     if not cells:
         return [], [], {}
     average = averages(cells, bootstrap)

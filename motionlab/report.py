@@ -24,6 +24,7 @@ from typing import Any
 
 from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
 from motionlab.evaluation.intervals import Bootstrap
+from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.plots import plot_error_curves
 from motionlab.protocol_report import plot_protocol_averages, protocol_sections
 from motionlab.reference import PAPER_MS, published, table_layout
@@ -31,12 +32,6 @@ from motionlab.reference import PAPER_MS, published, table_layout
 log = logging.getLogger(__name__)
 
 FIGURE_ACTIONS = ("walking", "eating", "smoking", "discussion")
-#: Paper rows of runs made without an experiment preset (e.g. ``motionlab.evaluate``).
-ROW_OF_MODEL = {
-    "zero_velocity": "Zero-velocity",
-    "running_average_2": "Running avg. 2",
-    "running_average_4": "Running avg. 4",
-}
 MISSING = "—"
 
 
@@ -78,10 +73,9 @@ def gather(runs: list[dict[str, Any]]) -> dict[tuple[str, str], Cell]:
     """Group per-action errors by (row, action); a single-action run counts only for its own."""
     cells: dict[tuple[str, str], Cell] = defaultdict(Cell)
     for results in runs:
-        row = results.get("row") or ROW_OF_MODEL.get(results["model"], results["model"])
-        trained_on = results.get("trained_on", "all")
+        row = paper_row(results)
         for action, values in results["actions"].items():
-            if isinstance(trained_on, str) and trained_on not in ("all", action):
+            if not counts_for(results, action):
                 continue
             cell = cells[(row, action)]
             for ms, value in values.items():
@@ -127,10 +121,6 @@ NOTABLE = 0.05
 PAPER_STEPS = 100_000
 
 
-def _run_row(results: dict[str, Any]) -> str:
-    return results.get("row") or ROW_OF_MODEL.get(results["model"], results["model"])
-
-
 def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> list[str]:
     """Every cell further than ``NOTABLE`` from the paper, with what the runs show about
     it: fewer steps than the paper's, a partial release, the known Table 2 discrepancy."""
@@ -138,7 +128,7 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
     absent_training: dict[str, int] = {}
     for results in runs:
         if results.get("step"):  # a trained run: its steps and training data matter
-            row = _run_row(results)
+            row = paper_row(results)
             steps[row].add(int(results["step"]))
             absent = [
                 r for r in results.get("missing_recordings", []) if f"S{TEST_SUBJECT}/" not in r
@@ -178,7 +168,7 @@ def runs_section(runs: list[dict[str, Any]]) -> list[str]:
         trained_on = results.get("trained_on", "all")
         cells = [
             results.get("_job", ""),
-            _run_row(results),
+            paper_row(results),
             trained_on if isinstance(trained_on, str) else ", ".join(trained_on),
             str(results.get("seed", "")),
             str(results.get("step", "")),
@@ -298,9 +288,7 @@ def write_report(
         out / "figure3.png",
         title="Error vs time (Figure 3 layout)",
     )
-    protocol_lines, protocol_rows, averages = protocol_sections(
-        runs, _run_row, bootstrap or Bootstrap()
-    )
+    protocol_lines, protocol_rows, averages = protocol_sections(runs, bootstrap or Bootstrap())
     written = [markdown_path, out / "report.csv", figure]
     bands = plot_protocol_averages(averages, out / "protocols.png") if averages else None
     if protocol_rows:

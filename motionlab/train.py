@@ -87,14 +87,8 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     L.seed_everything(int(cfg.seed), workers=True, verbose=False)
     datamodule, module = build(cfg)
     if not is_trainable(module.model):
-        results = evaluate_model(
-            module.model,
-            datamodule.load(),
-            horizon_ms=int(cfg.eval_horizon_ms),
-            **eval_arguments(cfg.eval),
-        )
-        results["provenance"] = provenance("cpu", None, started, code)
-        return _describe(results, cfg, step=0, checkpoint=None)
+        made = provenance("cpu", None, started, code)
+        return _final_results(module, datamodule, cfg, made, step=0, checkpoint=None)
     callbacks = [instantiate(c) for c in cfg.callbacks.values()]
     trainer: L.Trainer = instantiate(
         cfg.trainer,
@@ -110,22 +104,29 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path)
     if not trainer.is_global_zero:  # data-parallel: one process evaluates and writes
         return {}
+    made = provenance(module.device, str(trainer.precision), started, code, resumed_from=ckpt_path)
+    return _final_results(
+        module, datamodule, cfg, made, step=trainer.global_step, checkpoint="final"
+    )
+
+
+def _final_results(
+    module: MotionForecaster,
+    datamodule: MotionDataModule,
+    cfg: DictConfig,
+    made: dict[str, Any],
+    step: int,
+    checkpoint: str | None,
+) -> dict[str, Any]:
+    """The final weights scored by ``cfg.eval``, with what the report needs to group runs
+    (row, action trained on, seed, config) and how the run was made."""
     results = evaluate_model(
         module.model.to(module.device),
         datamodule.load(),
         horizon_ms=int(cfg.eval_horizon_ms),
         **eval_arguments(cfg.eval),
     )
-    results["provenance"] = provenance(
-        module.device, str(trainer.precision), started, code, resumed_from=ckpt_path
-    )
-    return _describe(results, cfg, step=trainer.global_step, checkpoint="final")
-
-
-def _describe(
-    results: dict[str, Any], cfg: DictConfig, step: int, checkpoint: str | None
-) -> dict[str, Any]:
-    """Add what the report needs to group runs: row, action trained on, seed, config."""
+    results["provenance"] = made
     results["row"] = cfg.row
     results["trained_on"] = actions_of(cfg.data)
     results["seed"] = int(cfg.seed)

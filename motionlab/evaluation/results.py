@@ -9,6 +9,27 @@ from typing import Any
 
 from motionlab.evaluation.protocol import METRICS
 
+#: Paper rows of runs made without an experiment preset (e.g. ``motionlab.evaluate``).
+ROW_OF_MODEL = {
+    "zero_velocity": "Zero-velocity",
+    "running_average_2": "Running avg. 2",
+    "running_average_4": "Running avg. 4",
+}
+
+
+def paper_row(results: dict[str, Any]) -> str:
+    """The table row a results file belongs to: its own ``row``, a baseline's paper row,
+    or else the model's name."""
+    return results.get("row") or ROW_OF_MODEL.get(results["model"], results["model"])
+
+
+def counts_for(results: dict[str, Any], action: str) -> bool:
+    """Whether a run's numbers for ``action`` belong in the tables: a single-action model
+    counts only for the action it was trained on."""
+    trained_on = results.get("trained_on", "all")
+    return not isinstance(trained_on, str) or trained_on in ("all", action)
+
+
 #: How each metric is shown: title and number format.
 SHOWN = {"euler": ("Euler-angle error", "5.2f"), "mm": ("3D joint position error (mm)", "5.1f")}
 
