@@ -166,7 +166,8 @@ def test_gradients_are_clipped_and_the_norm_before_clipping_is_logged() -> None:
 
     from motionlab.lit import MotionForecaster
 
-    width, lr, clip = 6, 0.01, 1e-3
+    # lr large enough that the update (lr x clip) is far above the rounding of the weights
+    width, lr, clip = 6, 10.0, 1e-3
     module = MotionForecaster(
         model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": 8},
         data_width=width,
