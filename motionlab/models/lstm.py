@@ -14,6 +14,10 @@ gates also read the cell state through a per-unit weight (a "peephole"); PyTorch
 Initialisation as theirs: every weight uniform in [-0.05, 0.05], biases 0 (the forget
 gate's too). ``state_grad_clip`` clips, elementwise, the gradient flowing back into the
 previous hidden and cell state, as their training did (to [-25, 25]).
+
+``frozen`` (set by truncated back-propagation, :mod:`motionlab.models.next_frame`) runs a
+step without gradient: its output is a constant to the layers above, as the steps before
+the truncation window were in the authors' Theano code.
 """
 
 from __future__ import annotations
@@ -34,6 +38,8 @@ class PeepholeLSTMCell(nn.Module):
         super().__init__()
         self.input_size, self.hidden_size = input_size, hidden_size
         self.state_grad_clip = state_grad_clip
+        #: run without gradient (the steps before the truncation window)
+        self.frozen = False
         self.input_weight = nn.Parameter(torch.empty(4 * hidden_size, input_size))  # i f g o
         self.state_weight = nn.Parameter(torch.empty(4 * hidden_size, hidden_size))
         self.peephole = nn.Parameter(torch.empty(3, hidden_size))  # i, f (from c), o (from c')
@@ -53,6 +59,9 @@ class PeepholeLSTMCell(nn.Module):
     def forward(
         self, x: torch.Tensor, state: tuple[torch.Tensor, torch.Tensor]
     ) -> tuple[torch.Tensor, torch.Tensor]:
+        if self.frozen and torch.is_grad_enabled():
+            with torch.no_grad():
+                return self(x, state)
         h, c = state
         if self.state_grad_clip is not None and torch.is_grad_enabled():
             limit = self.state_grad_clip

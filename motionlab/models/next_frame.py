@@ -1,4 +1,4 @@
-"""Forecasters that predict one frame from the next, as the prior-work models (ERD,
+"""Forecasters that predict the next frame from each frame, as the prior-work models (ERD,
 LSTM-3LR, S-RNN) do: they read the observed frames one at a time, each step predicting the
 following frame, then continue on their own predictions.
 
@@ -6,17 +6,26 @@ A subclass gives ``initial_state`` and ``step``; ``forward`` is the contract's f
 Training (``training_loss``) is the authors': every frame of a window predicts the next,
 with Gaussian noise on a random half of the input frames (the schedule of its standard
 deviation is set from outside, :class:`motionlab.callbacks.InputNoiseSchedule`), the loss
-summed over frames and columns and averaged over the batch, and back-propagation through
-the recurrence truncated to the last ``truncate`` steps.
+summed over frames and columns and averaged over the batch.
+
+Truncated back-propagation follows Theano's ``truncate_gradient``, which the authors'
+LSTMs were built with: the loss counts every step, but gradients pass through the
+recurrent layers only in the last ``truncate`` steps and flow back no further. In the
+steps before, each LSTM runs without gradient, so its output is a constant to the layers
+above (which still learn from those steps' errors) and nothing reaches the layers below
+through it.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import torch
 
 from motionlab.models.contract import Forecaster
+from motionlab.models.lstm import PeepholeLSTMCell
 
 
 class NextFrameForecaster(Forecaster):
@@ -61,19 +70,46 @@ class NextFrameForecaster(Forecaster):
         return frames + noise * chosen[..., None]
 
     def training_loss(self, window: torch.Tensor) -> torch.Tensor:
-        """(B, T + 1, C) window: frames 0..T-1 (noisy) predict frames 1..T. The first
-        ``T - truncate`` steps run without gradient through the recurrence (their state
-        is carried forward detached), as truncated back-propagation does."""
-        inputs, targets = self.noisy(window[:, :-1]), window[:, 1:]
+        """(B, T + 1, C) window: frames 0..T-1 (noisy) predict frames 1..T."""
+        return self.next_frame_loss(self.noisy(window[:, :-1]), window[:, 1:])
+
+    def next_frame_loss(self, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+        """Squared error of the next-frame predictions from ``inputs`` (B, T, C), summed
+        over frames and columns, averaged over the batch."""
+        return squared_error(self.teacher_forced(inputs), targets)
+
+    def teacher_forced(self, inputs: torch.Tensor) -> torch.Tensor:
+        """(B, T, C) inputs -> (B, T, C) predictions, each step reading its input frame;
+        the recurrent layers frozen in the steps before the last ``truncate``."""
+        return torch.stack(self.unroll(inputs, self.step), dim=1)
+
+    def unroll(self, inputs: torch.Tensor, step: Callable[[torch.Tensor, Any], Any]) -> list:
+        """What ``step(frame, state) -> (output, state)`` gives at each input frame,
+        truncated as ``teacher_forced``."""
         steps = inputs.shape[1]
-        free = 0 if self.truncate is None else max(steps - self.truncate, 0)
-        state = self.initial_state(len(window), window)
-        with torch.no_grad():
-            for t in range(free):
-                _, state = self.step(inputs[:, t], state)
-        predictions = []
-        for t in range(free, steps):
-            prediction, state = self.step(inputs[:, t], state)
-            predictions.append(prediction)
-        predicted = torch.stack(predictions, dim=1)
-        return ((predicted - targets[:, free:]) ** 2).sum(dim=(1, 2)).mean()
+        frozen = 0 if self.truncate is None else max(steps - self.truncate, 0)
+        state = self.initial_state(len(inputs), inputs)
+        outputs = []
+        for t in range(steps):
+            with self.recurrence_frozen(t < frozen):
+                output, state = step(inputs[:, t], state)
+            outputs.append(output)
+        return outputs
+
+    @contextmanager
+    def recurrence_frozen(self, frozen: bool = True) -> Iterator[None]:
+        """Every LSTM of the model run without gradient inside the block (when
+        ``frozen``)."""
+        cells = [m for m in self.modules() if isinstance(m, PeepholeLSTMCell)] if frozen else []
+        for cell in cells:
+            cell.frozen = True
+        try:
+            yield
+        finally:
+            for cell in cells:
+                cell.frozen = False
+
+
+def squared_error(predicted: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+    """Their loss: summed over frames and columns, averaged over the batch."""
+    return ((predicted - targets) ** 2).sum(dim=(1, 2)).mean()
