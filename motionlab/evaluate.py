@@ -49,7 +49,11 @@ def load_forecaster(cfg: DictConfig) -> EvaluationTarget:
     """
     if not cfg.ckpt:
         data = data_from_config(cfg.data)
-        model, _ = build_forecaster(OmegaConf.to_container(cfg.model, resolve=True), data.width)
+        model, _ = build_forecaster(
+            OmegaConf.to_container(cfg.model, resolve=True),
+            data.width,
+            raw_columns=data.normalization.dims_to_use,
+        )
         return EvaluationTarget(model.to(cfg.device), data)
     module = load_checkpoint(to_absolute_path(str(cfg.ckpt)), cfg.device)
     actions = list(module.hparams.actions)

@@ -40,7 +40,9 @@ class MotionForecaster(L.LightningModule):
     ) -> None:
         super().__init__()
         self.save_hyperparameters()
-        self.model, self.input_size = build_forecaster(model, data_width)
+        self.model, self.input_size = build_forecaster(
+            model, data_width, raw_columns=normalization["dims_to_use"]
+        )
         self.space = space_of(self.model)
         self.normalization = Normalization.from_state_dict(normalization)
         self._val_errors: dict[str, dict[str, torch.Tensor]] = {}

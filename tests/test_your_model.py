@@ -133,6 +133,32 @@ def test_a_factory_function_and_its_declared_space() -> None:
     assert input_size == 69
 
 
+class PartsAware(torch.nn.Module):
+    """Asks which raw column each of its input columns is."""
+
+    def __init__(self, input_size: int, raw_columns: list[int]) -> None:
+        super().__init__()
+        self.input_size, self.raw_columns = input_size, raw_columns
+
+
+class PartsAwareExpmap(PartsAware):
+    space = "expmap"
+
+
+def test_a_model_that_asks_gets_the_raw_column_of_each_input_column() -> None:
+    kept = [3, 4, 7, 20]
+    target = {"_target_": f"{__name__}.PartsAware"}
+    model, input_size = build_forecaster(target, 4 + 2, raw_columns=kept)
+    assert model.raw_columns == kept and input_size == 6  # two label columns after them
+    model, _ = build_forecaster({"_target_": f"{__name__}.PartsAwareExpmap"}, 6, kept)
+    assert model.raw_columns == list(range(99))  # the raw space holds every column
+    with pytest.raises(ConfigError, match="raw columns"):
+        build_forecaster(target, 6)
+    # a model that does not ask is not given them
+    model, _ = build_forecaster({"_target_": "motionlab.models.Seq2SeqGRU"}, 6, kept)
+    assert not hasattr(model, "raw_columns")
+
+
 def test_a_wrong_space_or_constructor_is_a_config_error() -> None:
     class Bad(torch.nn.Module):
         space = "quaternion"

@@ -8,8 +8,11 @@ returning one) works too.
 
 Constructor
     Called with the model config's keys as keyword arguments plus ``input_size``: the
-    number of columns of a frame in the model's ``space`` (below). Everything the model
-    needs beyond that comes from its own config keys.
+    number of columns of a frame in the model's ``space`` (below). A constructor with a
+    ``raw_columns`` parameter also gets, for each of its input columns that carries pose,
+    the index of the release's raw column it holds (the normalised space drops the
+    constant columns, so a model that treats body parts apart needs this map; label
+    columns come after these). Everything else comes from the model's own config keys.
 
 ``forward(observed, future_frames, targets=None) -> predicted``
     ``observed`` (B, 50, input_size): 2 s of frames at 25 fps, in the model's space.
@@ -55,6 +58,8 @@ outside motionlab loads wherever its module is importable.
 from __future__ import annotations
 
 import importlib
+import inspect
+from collections.abc import Sequence
 from typing import Any, ClassVar, Literal
 
 import torch
@@ -146,11 +151,22 @@ def _locate(path: str) -> Any:
     raise ImportError(f"no module named {parts[0]!r}")
 
 
-def build_forecaster(config: dict[str, Any], normalized_width: int) -> tuple[nn.Module, int]:
+def _accepts(factory: Any, parameter: str) -> bool:
+    try:
+        return parameter in inspect.signature(factory).parameters
+    except (TypeError, ValueError):  # a callable without a signature
+        return False
+
+
+def build_forecaster(
+    config: dict[str, Any], normalized_width: int, raw_columns: Sequence[int] | None = None
+) -> tuple[nn.Module, int]:
     """The model a config describes, and the ``input_size`` it was given.
 
     The space is read from the ``_target_`` before building (a class attribute, or an
     attribute of a factory function), so that ``input_size`` can be that space's width.
+    ``raw_columns``: the raw column of each standardised pose column (the normalisation's
+    ``dims_to_use``), passed on to a constructor that asks for it.
     """
     target = config.get("_target_")
     if not target:
@@ -164,8 +180,15 @@ def build_forecaster(config: dict[str, Any], normalized_width: int) -> tuple[nn.
         ) from None
     declared = space_of(factory)
     input_size = input_size_for(declared, normalized_width)
+    extra: dict[str, Any] = {}
+    if _accepts(factory, "raw_columns"):
+        if declared != "normalized":
+            raw_columns = range(NUM_COLUMNS)
+        elif raw_columns is None:
+            raise ConfigError(f"model={target} needs the normalisation's raw columns")
+        extra["raw_columns"] = [int(c) for c in raw_columns]
     try:
-        model = instantiate(config, input_size=input_size, _convert_="all")
+        model = instantiate(config, input_size=input_size, **extra, _convert_="all")
     except InstantiationException as error:
         cause = error.__cause__
         if isinstance(cause, ConfigError):
