@@ -19,7 +19,7 @@ from motionlab.errors import ConfigError
 from motionlab.evaluation.intervals import Bootstrap
 
 #: Bump when the generator changes, so cached synthetic releases are regenerated.
-SYNTHETIC_VERSION = "v1"
+SYNTHETIC_VERSION = "v2"
 
 
 def data_path(cfg: DictConfig) -> str:

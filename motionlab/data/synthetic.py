@@ -20,8 +20,15 @@ from motionlab.data.h36m import ACTIONS, NUM_COLUMNS, SUBJECTS, SequenceId, sequ
 #: 50 Hz frames per generated recording: long enough for the protocol's test windows
 #: (it needs more than 166 frames at 25 fps).
 DEFAULT_FRAMES = 400
-#: Joints that never move, as in the real data (their columns are dropped by the std test).
-STILL_COLUMNS = tuple(range(3 + 3 * 20, 3 + 3 * 24))
+#: The columns that are constant in the release's training recordings (the std test drops
+#: them, leaving 54), constant here too: the synthetic data has the real standardised
+#: width and the real columns per body part.
+STILL_COLUMNS = (
+    *(10, 11, 16, 17, 18, 19, 20, 25, 26, 31, 32, 33, 34, 35, 48, 49, 50, 58, 59),
+    *range(63, 75),
+    *(82, 83),
+    *range(87, 99),
+)
 
 
 def synthetic_recording(sequence: SequenceId, frames: int = DEFAULT_FRAMES) -> np.ndarray:
