@@ -33,8 +33,7 @@ def compose_train(*overrides: str, hydra: bool = False):
 
 def test_every_paper_row_has_a_preset() -> None:
     rows = {compose_train(f"experiment={p}").row for p in PRESETS}
-    ours = {r for r in table_layout()["Table 1"][0] if r != "SRNN"}
-    assert rows == ours
+    assert rows == set(table_layout()["Table 1"][0])
 
 
 @pytest.mark.parametrize(
@@ -72,14 +71,16 @@ def test_every_preset_runs_a_few_steps(tmp_path: Path, preset: str) -> None:
         "trainer.max_steps=2",
         "trainer.enable_progress_bar=false",
     ]
-    if "running_average" not in preset and "zero_velocity" not in preset:
+    if preset == "srnn":
+        overrides += ["model.fc_size=16", "model.edge_lstm_size=16", "model.node_lstm_size=16"]
+    elif "running_average" not in preset and "zero_velocity" not in preset:
         overrides.append("model.hidden_size=16")
     results = train(compose_train(*overrides))
     assert results["row"] == compose_train(f"experiment={preset}").row
     assert results["actions"]
 
 
-@pytest.mark.parametrize(("table", "jobs"), [("table1", 26), ("table2", 15), ("all", 37)])
+@pytest.mark.parametrize(("table", "jobs"), [("table1", 30), ("table2", 15), ("all", 41)])
 def test_sweeps_expand_to_the_tables_jobs(table: str, jobs: int) -> None:
     sweeper = compose_train(f"+table={table}", hydra=True).hydra.sweeper
     assert sweeper._target_.endswith("TableSweeper")
@@ -89,7 +90,7 @@ def test_sweeps_expand_to_the_tables_jobs(table: str, jobs: int) -> None:
 def test_seeds_multiply_trained_rows_only() -> None:
     sweeper = compose_train("+table=table1", hydra=True).hydra.sweeper
     jobs = table_jobs(sweeper.rows, 3, list(sweeper.unseeded), None)
-    assert len(jobs) == 3 + 3 * (5 * 4 + 3)
+    assert len(jobs) == 3 + 3 * (6 * 4 + 3)
     assert ["experiment=zero_velocity", "hydra.sweep.subdir='zero_velocity'"] in jobs
     assert [
         "experiment=residual_sa",
@@ -98,7 +99,7 @@ def test_seeds_multiply_trained_rows_only() -> None:
         "hydra.sweep.subdir='residual_sa/eating/seed2'",
     ] in jobs
     walking = table_jobs(sweeper.rows, 1, list(sweeper.unseeded), ["walking"])
-    assert len(walking) == 5 + 3 + 3
+    assert len(walking) == 6 + 3 + 3
 
 
 def fake_results(folder: Path, row: str, trained_on: str, values: dict[str, float], seed=0):

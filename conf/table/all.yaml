@@ -10,6 +10,7 @@ hydra:
     rows:
       erd: [walking, eating, smoking, discussion]
       lstm3lr: [walking, eating, smoking, discussion]
+      srnn: [walking, eating, smoking, discussion]
       zero_velocity: null
       running_average_2: null
       running_average_4: null

@@ -22,8 +22,8 @@ hydra:
   sweep:
     dir: ${paths.output_dir}/record
   sweeper:
-    # the table's rows but the prior-work ones (a full-length ERD or LSTM-3LR run takes
+    # the table's rows but the prior-work ones (a full-length ERD, LSTM-3LR or S-RNN run takes
     # days on a CPU: they are recorded from a GPU machine with +table=table1)
-    skip_rows: [erd, lstm3lr]
+    skip_rows: [erd, lstm3lr, srnn]
     only_actions: [walking, eating, smoking, greeting, phoning, posing, purchases, sitting,
                    takingphoto, walkingdog, walkingtogether]
