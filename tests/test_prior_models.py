@@ -330,3 +330,55 @@ def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) ->
     for row, printed in paper.items():
         assert float(by_row[row]["paper"]) == pytest.approx(printed)
         assert by_row[row]["ours"] not in ("", None)
+
+
+@pytest.mark.parametrize(
+    "build",
+    [
+        lambda: ERD(54, 16, 24, (16, 8)),
+        lambda: LSTM3LR(54, 24),
+        lambda: SRNN(54, RAW_COLUMNS, 16, 24, 24, (16, 8)),
+    ],
+)
+def test_bf16_training_defers_the_gate_weights_and_stays_as_close_to_fp32(build, monkeypatch):
+    """On a CPU under bf16 autocast the gate products of a sequence run through deferred
+    weights; the gradients are as close to fp32's as those of the plain bf16 products."""
+    from motionlab.models import lstm as lstm_module
+    from motionlab.models.fused import deferred
+
+    torch.manual_seed(0)
+    model = build()
+    model.truncate = 20
+    window = torch.randn(4, 31, 54)
+    built = []
+    monkeypatch.setattr(
+        deferred.DeferredWeight, "__init__", _counting(deferred.DeferredWeight.__init__, built)
+    )
+
+    def gradients(bf16: bool) -> torch.Tensor:
+        model.zero_grad()
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            loss = model.training_loss(window)
+        loss.backward()
+        return torch.cat([p.grad.flatten() for p in model.parameters()])
+
+    fp32 = gradients(False)
+    assert not built
+    deferred_bf16 = gradients(True)
+    assert len(built) == len(model.deferrable_cells()) > 0
+    monkeypatch.setattr(lstm_module, "wants_deferred_weights", lambda like: False)
+    plain_bf16 = gradients(True)
+
+    def error(grads: torch.Tensor) -> float:
+        return ((grads - fp32).norm() / fp32.norm()).item()
+
+    assert error(deferred_bf16) < 0.05
+    assert error(deferred_bf16) < 1.5 * error(plain_bf16) + 1e-3
+
+
+def _counting(init, calls: list):
+    def counted(self, *args, **kwargs):
+        calls.append(1)
+        init(self, *args, **kwargs)
+
+    return counted

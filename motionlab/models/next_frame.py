@@ -25,7 +25,7 @@ from typing import Any
 import torch
 
 from motionlab.models.contract import Forecaster
-from motionlab.models.lstm import PeepholeLSTMCell
+from motionlab.models.lstm import PeepholeLSTMCell, over_sequence
 
 
 class NextFrameForecaster(Forecaster):
@@ -90,17 +90,27 @@ class NextFrameForecaster(Forecaster):
         frozen = 0 if self.truncate is None else max(steps - self.truncate, 0)
         state = self.initial_state(len(inputs), inputs)
         outputs = []
-        for t in range(steps):
-            with self.recurrence_frozen(t < frozen):
-                output, state = step(inputs[:, t], state)
-            outputs.append(output)
+        with over_sequence(self.deferrable_cells(), steps, inputs):
+            for t in range(steps):
+                with self.recurrence_frozen(t < frozen):
+                    output, state = step(inputs[:, t], state)
+                outputs.append(output)
         return outputs
+
+    def lstm_cells(self) -> list[PeepholeLSTMCell]:
+        return [m for m in self.modules() if isinstance(m, PeepholeLSTMCell)]
+
+    def deferrable_cells(self) -> list[PeepholeLSTMCell]:
+        """The cells whose weight gradients may be deferred over a sequence
+        (:func:`motionlab.models.lstm.over_sequence`): those run once per step at one
+        batch size."""
+        return self.lstm_cells()
 
     @contextmanager
     def recurrence_frozen(self, frozen: bool = True) -> Iterator[None]:
         """Every LSTM of the model run without gradient inside the block (when
         ``frozen``)."""
-        cells = [m for m in self.modules() if isinstance(m, PeepholeLSTMCell)] if frozen else []
+        cells = self.lstm_cells() if frozen else []
         for cell in cells:
             cell.frozen = True
         try:

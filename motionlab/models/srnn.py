@@ -174,6 +174,12 @@ class SRNN(NextFrameForecaster):
             }
         )
 
+    def deferrable_cells(self) -> list[PeepholeLSTMCell]:
+        """Not the torso-arm and torso-leg edge LSTMs: they run twice a step, for the
+        torso's batch and for the limbs' (twice as many rows)."""
+        shared = {id(self.edge_lstm[_name(e)]) for e in EDGE_TYPES if e[0] != e[1]}
+        return [cell for cell in self.lstm_cells() if id(cell) not in shared]
+
     def columns(self, node: str) -> torch.Tensor:
         """Positions in the model's frame of a node's columns."""
         return getattr(self, f"_cols_{node}")
