@@ -11,7 +11,7 @@ from torch.utils.data import DataLoader
 from motionlab.data.dataset import MotionData, load_motion_data
 from motionlab.data.h36m import FRAME_MS
 from motionlab.data.normalization import Normalization
-from motionlab.data.sampling import StridedWindows, TrainingWindows
+from motionlab.data.sampling import EpochWindows, TrainingWindows
 from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.errors import ConfigError
 
@@ -39,6 +39,9 @@ class MotionDataModule(L.LightningDataModule):
     ) -> None:
         super().__init__()
         self.path, self.actions, self.one_hot = path, actions, one_hot
+        #: training batches per epoch of windows (data.windows=strided; None: an endless
+        #: stream without epochs)
+        self.batches_per_epoch: int | None = None
         self.allow_missing, self.cache_dir = allow_missing, cache_dir
         self.target_frames = horizon_ms // FRAME_MS
         self.eval_frames = eval_horizon_ms // FRAME_MS
@@ -71,31 +74,39 @@ class MotionDataModule(L.LightningDataModule):
 
     def train_dataloader(self) -> DataLoader:
         trainer = self.trainer
+        # Resuming: Lightning restores the step before asking for this loader, so the stream
+        # continues with the batch of the next step.
+        start_step = trainer.global_step if trainer is not None else 0
         if self.windows == "strided":  # the prior-work set-up: epochs of shuffled windows
             if trainer is not None and trainer.world_size > 1:
                 raise ConfigError("data.windows=strided runs in one process (no DDP)")
+            windows = self.epoch_windows(start_step)
+            self.batches_per_epoch = windows.batches_per_epoch
             return DataLoader(
-                StridedWindows(
-                    self.load().training_sequences(), self.window_frames, self.window_stride
-                ),
-                batch_size=self.batch_size,
-                shuffle=True,
-                generator=torch.Generator().manual_seed(self.seed),
-                num_workers=self.num_workers,
+                windows, batch_size=None, num_workers=self.num_workers, persistent_workers=False
             )
-        # Resuming: Lightning restores the step before asking for this loader, so the stream
-        # continues with the batch of the next step.
         stream = TrainingWindows(
             self.load().training_sequences(),
             self.window_frames,
             self.batch_size,
             self.seed,
-            start_step=trainer.global_step if trainer is not None else 0,
+            start_step=start_step,
             rank=trainer.global_rank if trainer is not None else 0,
             world_size=trainer.world_size if trainer is not None else 1,
         )
         return DataLoader(
             stream, batch_size=None, num_workers=self.num_workers, persistent_workers=False
+        )
+
+    def epoch_windows(self, start_step: int = 0) -> EpochWindows:
+        """The strided windows in epochs (``data.windows=strided``)."""
+        return EpochWindows(
+            self.load().training_sequences(),
+            self.window_frames,
+            self.window_stride,
+            self.batch_size,
+            self.seed,
+            start_step,
         )
 
     def val_dataloader(self) -> DataLoader:

@@ -122,6 +122,31 @@ def test_the_noise_schedule_of_the_authors() -> None:
     assert {k: noise_at(k) for k in expected} == expected
 
 
+def test_the_noise_changes_between_epochs_and_is_drawn_from_the_step() -> None:
+    """With 3 batches an epoch, the change at 250 takes effect at step 252, the first
+    step of an epoch; the same (seed, step) draws the same noise."""
+    from types import SimpleNamespace
+
+    from motionlab.callbacks import InputNoiseSchedule
+
+    model = LSTM3LR(6, 4)
+    module = SimpleNamespace(model=model, log=lambda *args, **kwargs: None)
+    schedule = InputNoiseSchedule()
+    batch = torch.zeros(2, 151, 6)
+
+    def at(step: int, seed: int = 0) -> tuple[float, torch.Tensor]:
+        trainer = SimpleNamespace(
+            global_step=step, datamodule=SimpleNamespace(batches_per_epoch=3, seed=seed)
+        )
+        schedule.on_train_batch_start(trainer, module, batch, 0)
+        return model.input_noise_std, model.noisy(torch.zeros(2, 150, 6))
+
+    assert [at(k)[0] for k in (249, 250, 251, 252)] == [1e-5, 1e-5, 1e-5, 0.01]
+    assert torch.equal(at(300)[1], at(300)[1])
+    assert not torch.equal(at(300)[1], at(301)[1])
+    assert not torch.equal(at(300)[1], at(300, seed=1)[1])
+
+
 def test_input_noise_hits_half_of_the_frames_every_column() -> None:
     torch.manual_seed(0)
     model = LSTM3LR(54, 8)

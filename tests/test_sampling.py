@@ -88,6 +88,30 @@ def test_strided_windows_are_every_window_from_16_at_the_stride() -> None:
     assert torch.equal(windows[2][:, 0], torch.arange(216, 367, dtype=torch.float32))
 
 
+def test_epoch_windows_serve_every_window_once_an_epoch_in_a_fresh_order() -> None:
+    from motionlab.data.sampling import EpochWindows
+
+    sequences = [np.arange(n, dtype=np.float32)[:, None] for n in (1000, 700, 400)]
+    windows = EpochWindows(sequences, 151, 100, batch_size=4, seed=3)
+    total = len(windows.windows)  # 9 + 6 + 3 windows
+    assert total == 18 and windows.batches_per_epoch == 5  # the last batch has 2
+
+    def first_frames(epoch: int) -> list[float]:
+        batches = [windows.batch(epoch * 5 + j) for j in range(5)]
+        assert [len(b) for b in batches] == [4, 4, 4, 4, 2]
+        return [float(w[0, 0]) for b in batches for w in b]
+
+    starts = sorted(float(windows.windows[i][0, 0]) for i in range(total))
+    epoch0, epoch1 = first_frames(0), first_frames(1)
+    assert sorted(epoch0) == starts and sorted(epoch1) == starts  # each window once
+    assert epoch0 != epoch1  # reshuffled
+    # batch k depends on (seed, k) only: a stream resumed at step 7 serves batch 7
+    resumed = EpochWindows(sequences, 151, 100, batch_size=4, seed=3, start_step=7)
+    assert torch.equal(next(iter(resumed)), windows.batch(7))
+    other_seed = EpochWindows(sequences, 151, 100, batch_size=4, seed=4)
+    assert not torch.equal(other_seed.batch(0), windows.batch(0))
+
+
 def test_both_phases_add_the_odd_frames_of_each_training_recording(synthetic_folder) -> None:
     from motionlab.data import load_motion_data
     from motionlab.data.reader import parse_sequence

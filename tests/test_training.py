@@ -95,6 +95,37 @@ def test_resume_reaches_the_same_weights(tmp_path: Path) -> None:
     assert not all(torch.equal(stopped[k], straight[k]) for k in straight)
 
 
+def test_a_prior_work_run_resumed_mid_epoch_reaches_the_same_weights(tmp_path: Path) -> None:
+    """ERD's epochs of shuffled strided windows and its input noise: stopped at step 3 of
+    a 6-batch epoch and resumed to step 8 (into the next epoch), as a straight run."""
+    common = [
+        "experiment=erd",
+        "data.synthetic=true",
+        "data.action=walking",
+        "batch_size=4",  # 24 windows: 6 batches an epoch
+        "model.encoder_size=8",
+        "model.hidden_size=8",
+        "model.decoder_sizes=[8,6]",
+        "trainer.val_check_interval=100",
+        "trainer.enable_progress_bar=false",
+        "eval_horizon_ms=400",
+    ]
+    train(config(tmp_path / "straight", *common, "trainer.max_steps=8"))
+    train(config(tmp_path / "first", *common, "trainer.max_steps=3"))
+    resumed = config(
+        tmp_path / "second",
+        *common,
+        "trainer.max_steps=8",
+        f"ckpt_path={tmp_path / 'first/checkpoints/last.ckpt'}",
+    )
+    assert train(resumed)["step"] == 8
+    straight, again = final_weights(tmp_path / "straight"), final_weights(tmp_path / "second")
+    for key in straight:
+        assert torch.equal(straight[key], again[key]), key
+    stopped = final_weights(tmp_path / "first")
+    assert not all(torch.equal(stopped[k], straight[k]) for k in straight)
+
+
 def test_checkpoint_evaluates_without_training_data(tmp_path: Path) -> None:
     train(config(tmp_path / "run", *TINY, "trainer.max_steps=2", "trainer.val_check_interval=2"))
     test_only = write_synthetic_release(tmp_path / "s5", subjects=(5,))

@@ -81,8 +81,7 @@ class TrainingWindows(IterableDataset):
 
 class StridedWindows(Dataset):
     """Every window of ``window_frames`` frames starting at 16, 16 + stride, ... of every
-    sequence: the prior-work code's training set, which a shuffling loader reorders each
-    epoch."""
+    sequence: the prior-work code's training set (:class:`EpochWindows` serves it)."""
 
     def __init__(
         self, sequences: Sequence[np.ndarray], window_frames: int, stride: int = 100
@@ -106,3 +105,46 @@ class StridedWindows(Dataset):
     def __getitem__(self, index: int) -> torch.Tensor:
         k, start = self.starts[index]
         return self.sequences[k][start : start + self.window_frames]
+
+
+class EpochWindows(IterableDataset):
+    """The prior-work training set (:class:`StridedWindows`) in epochs, each in a fresh
+    random order, as their code served it: batch ``k`` is batch ``k % E`` of epoch
+    ``k // E`` (``E`` = :attr:`batches_per_epoch`; an epoch's last batch is short when the
+    windows do not divide evenly, as theirs was), the epoch's order a permutation drawn from
+    ``(seed, epoch)`` alone. Batch ``k`` is thus a pure function of ``(seed, k)``, as in
+    :class:`TrainingWindows`: a run resumed mid-epoch trains on what the uninterrupted run
+    would have."""
+
+    def __init__(
+        self,
+        sequences: Sequence[np.ndarray],
+        window_frames: int,
+        stride: int,
+        batch_size: int,
+        seed: int,
+        start_step: int = 0,
+    ) -> None:
+        super().__init__()
+        self.windows = StridedWindows(sequences, window_frames, stride)
+        self.batch_size, self.seed, self.start_step = batch_size, seed, start_step
+        self.batches_per_epoch = -(-len(self.windows) // batch_size)
+        self._order: tuple[int, np.ndarray] | None = None
+
+    def order(self, epoch: int) -> np.ndarray:
+        """Epoch ``epoch``'s order of the windows."""
+        if self._order is None or self._order[0] != epoch:
+            rng = np.random.default_rng([self.seed, epoch])
+            self._order = epoch, rng.permutation(len(self.windows))
+        return self._order[1]
+
+    def batch(self, step: int) -> torch.Tensor:
+        epoch, position = divmod(step, self.batches_per_epoch)
+        chosen = self.order(epoch)[position * self.batch_size : (position + 1) * self.batch_size]
+        return torch.stack([self.windows[int(i)] for i in chosen])
+
+    def __iter__(self) -> Iterator[torch.Tensor]:
+        worker = get_worker_info()
+        offset, stride = (worker.id, worker.num_workers) if worker else (0, 1)
+        for step in count(self.start_step + offset, stride):
+            yield self.batch(step)

@@ -37,6 +37,8 @@ class NextFrameForecaster(Forecaster):
     input_noise_std: float = 0.0
     #: probability that a (frame, sequence) input gets noise
     noise_rate: float = 0.5
+    #: the generator the noise is drawn from (None: torch's global one)
+    noise_generator: torch.Generator | None = None
     #: steps of the recurrence gradients flow back through (None: all)
     truncate: int | None = 100
 
@@ -65,8 +67,9 @@ class NextFrameForecaster(Forecaster):
         chosen with probability ``noise_rate``, every column of it."""
         if self.input_noise_std <= 0:
             return frames
-        chosen = torch.rand(frames.shape[:2], device=frames.device) < self.noise_rate
-        noise = torch.randn_like(frames) * self.input_noise_std
+        draw = {"device": frames.device, "generator": self.noise_generator}
+        chosen = torch.rand(frames.shape[:2], **draw) < self.noise_rate
+        noise = torch.randn(frames.shape, dtype=frames.dtype, **draw) * self.input_noise_std
         return frames + noise * chosen[..., None]
 
     def training_loss(self, window: torch.Tensor) -> torch.Tensor:
