@@ -183,3 +183,28 @@ def save_animation(path: str | Path, observed, truth, predicted, title: str = ""
     animation.save(path, writer=PillowWriter(fps=25))
     plt.close(figure)
     return path
+
+
+def plot_training_curves(curves: dict[str, dict[int, dict[int, float]]], path: str | Path) -> Path:
+    """One panel per row: its error at each horizon against the training step."""
+    rows = list(curves)
+    columns = min(len(rows), 4)
+    lines = -(-len(rows) // columns)
+    figure, axes = plt.subplots(
+        lines, columns, figsize=(3.2 * columns, 2.6 * lines), squeeze=False, sharey=True
+    )
+    for axis, row in zip(axes.flat, rows, strict=False):
+        for ms, by_step in sorted(curves[row].items()):
+            steps = sorted(by_step)
+            axis.plot(steps, [by_step[s] for s in steps], marker=".", label=f"{ms} ms")
+        axis.set_title(row, fontsize=9)
+        axis.set_xlabel("step")
+        axis.grid(alpha=0.3)
+    for axis in list(axes.flat)[len(rows) :]:
+        axis.set_visible(False)
+    axes[0][0].set_ylabel("Euler error")
+    axes[0][0].legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return Path(path)

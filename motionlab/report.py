@@ -22,10 +22,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from motionlab.curves import curves_section, row_curves
 from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.results import counts_for, paper_row
-from motionlab.plots import plot_error_curves
+from motionlab.plots import plot_error_curves, plot_training_curves
 from motionlab.protocol_report import plot_protocol_averages, protocol_sections
 from motionlab.reference import PAPER_MS, published, table_layout
 
@@ -300,6 +301,11 @@ def write_report(
     def link(path: Path) -> str:
         return Path(os.path.relpath(path, markdown_path.parent)).as_posix()
 
+    training = row_curves(runs)
+    training_figure = plot_training_curves(training, out / "training.png") if training else None
+    if training_figure:
+        written.append(training_figure)
+
     extra = [
         *differences_section(runs, csv_rows),
         *([notes.read_text().rstrip(), ""] if notes.is_file() else []),
@@ -307,6 +313,7 @@ def write_report(
         "",
         *protocol_lines,
         *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
+        *curves_section(training, link(training_figure) if training_figure else None),
         *runs_section(runs),
     ]
     markdown = markdown.rstrip("\n") + "\n\n" + "\n".join(extra)

@@ -33,6 +33,7 @@ from motionlab.config import (
     friendly_errors,
     window_arguments,
 )
+from motionlab.curves import write_curves
 from motionlab.datamodule import MotionDataModule
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
@@ -164,9 +165,12 @@ def main(cfg: DictConfig) -> None:
     if not results:  # a data-parallel run's other processes
         return
     print_and_write(results, cfg.paths.run_dir)
+    run_dir = Path(str(cfg.paths.run_dir))
+    write_curves(run_dir)
     record = record_folder(cfg, results)
     if record is not None:
         print_and_write(results, record, quiet=True)
+        write_curves(run_dir, record)
 
 
 if __name__ == "__main__":

@@ -72,6 +72,8 @@ def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path, cli) -> 
     assert trained["model"] == "velocity_mlp_10" and trained["step"] == 4
     assert trained["config"]["optim"]["optimizer"]["_target_"] == "torch.optim.Adam"
     [checkpoint] = list((out / "train").rglob("last.ckpt"))
+    [curves] = list((out / "train").rglob("validation.csv"))  # the in-training evaluation
+    assert "walking" in curves.read_text()
 
     done = cli(
         "motionlab.evaluate",

@@ -1,0 +1,141 @@
+"""A run's validation curves, out of its TensorBoard events into a small text file.
+
+Training scores the model on the protocol's windows every ``trainer.val_check_interval``
+steps and logs it to TensorBoard (``val/<action>/<ms>ms``). ``validation.csv`` keeps the
+Euler-angle curves beside ``results.json``, so that a record of final numbers also shows
+how each got there (a long-horizon error that rises while the short one still falls is a
+model drifting on its own predictions, not one short of steps). Training writes it at the
+end of a run; for older runs:
+
+    python -m motionlab.curves RUN_DIR [RUN_DIR ...]
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+import sys
+from pathlib import Path
+
+#: The in-training Euler-angle scalars: val/<action>/<ms>ms.
+TAG = re.compile(r"^val/(?P<action>[a-z]+)/(?P<ms>\d+)ms$")
+FILE = "validation.csv"
+
+
+def validation_curves(run_dir: Path) -> list[tuple[int, str, int, float]]:
+    """(step, action, ms, error) of every in-training evaluation under
+    ``run_dir/tensorboard``; a step logged twice (a resumed run's event files overlap)
+    keeps its last value."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    values: dict[tuple[int, str, int], float] = {}
+    for events in sorted((run_dir / "tensorboard").glob("events.out.tfevents.*")):
+        accumulator = EventAccumulator(str(events), size_guidance={"scalars": 0})
+        accumulator.Reload()
+        for tag in accumulator.Tags()["scalars"]:
+            match = TAG.match(tag)
+            if match is None or match["action"] == "average":
+                continue
+            for event in accumulator.Scalars(tag):
+                values[(event.step + 1, match["action"], int(match["ms"]))] = event.value
+    return [(step, action, ms, error) for (step, action, ms), error in sorted(values.items())]
+
+
+def write_curves(run_dir: Path, folder: Path | None = None) -> Path | None:
+    """``validation.csv`` in ``folder`` (default ``run_dir``); None when the run logged no
+    in-training evaluation. Steps count the optimiser steps done (1000, 2000, ...)."""
+    rows = validation_curves(run_dir)
+    if not rows:
+        return None
+    target = (folder or run_dir) / FILE
+    with target.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["step", "action", "ms", "euler"])
+        writer.writerows([step, action, ms, f"{error:.4f}"] for step, action, ms, error in rows)
+    return target
+
+
+def read_curves(path: Path) -> dict[str, dict[int, dict[int, float]]]:
+    """action -> ms -> step -> error, from a ``validation.csv``."""
+    curves: dict[str, dict[int, dict[int, float]]] = {}
+    with path.open() as handle:
+        for row in csv.DictReader(handle):
+            by_ms = curves.setdefault(row["action"], {}).setdefault(int(row["ms"]), {})
+            by_ms[int(row["step"])] = float(row["euler"])
+    return curves
+
+
+def main(argv: list[str] | None = None) -> None:
+    folders = [Path(a) for a in (sys.argv[1:] if argv is None else argv)]
+    if not folders:
+        raise SystemExit("usage: python -m motionlab.curves RUN_DIR [RUN_DIR ...]")
+    for folder in folders:
+        written = write_curves(folder)
+        print(f"wrote {written}" if written else f"{folder}: no in-training evaluation logged")
+
+
+if __name__ == "__main__":
+    main()
+
+
+#: The horizons the report follows through training.
+SHOWN_MS = (80, 400, 1000)
+
+
+def row_curves(runs: list[dict]) -> dict[str, dict[int, dict[int, float]]]:
+    """Paper row -> ms -> step -> error averaged over the row's counted actions (a
+    single-action row's runs each count for their own action), for the runs that kept a
+    ``validation.csv``; steps that not every action reached are left out."""
+    from motionlab.evaluation.results import counts_for, paper_row
+
+    gathered: dict[str, dict[int, dict[int, list[float]]]] = {}
+    actions: dict[str, int] = {}
+    for results in runs:
+        path = Path(results["_file"]).with_name(FILE)
+        if not path.is_file():
+            continue
+        row = paper_row(results)
+        for action, by_ms in read_curves(path).items():
+            if not counts_for(results, action):
+                continue
+            actions[row] = actions.get(row, 0) + 1
+            for ms, by_step in by_ms.items():
+                if ms in SHOWN_MS:
+                    for step, error in by_step.items():
+                        gathered.setdefault(row, {}).setdefault(ms, {}).setdefault(step, []).append(
+                            error
+                        )
+    return {
+        row: {
+            ms: {s: sum(v) / len(v) for s, v in by_step.items() if len(v) == actions[row]}
+            for ms, by_step in by_ms.items()
+        }
+        for row, by_ms in gathered.items()
+    }
+
+
+def curves_section(curves: dict[str, dict[int, dict[int, float]]], figure: str | None) -> list[str]:
+    """The report's table of the in-training evaluation: each row's error (averaged over
+    its actions) every 1000 steps."""
+    if not curves:
+        return []
+    steps = sorted({s for by_ms in curves.values() for by_step in by_ms.values() for s in by_step})
+    lines = [
+        "## During training",
+        "",
+        "Euler-angle error on the protocol's windows, averaged over each row's actions, by "
+        "training step (from each run's `validation.csv`).",
+        "",
+        "| row | ms | "
+        + " | ".join(f"{s // 1000}k" if s % 1000 == 0 else str(s) for s in steps)
+        + " |",
+        "|" + "---|" * (len(steps) + 2),
+    ]
+    for row, by_ms in curves.items():
+        for ms in sorted(by_ms):
+            cells = [f"{by_ms[ms][s]:.2f}" if s in by_ms[ms] else "—" for s in steps]
+            lines.append(f"| {row} | {ms} | " + " | ".join(cells) + " |")
+    lines.append("")
+    if figure:
+        lines += [f"![Error by training step]({figure})", ""]
+    return lines
