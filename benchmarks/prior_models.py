@@ -1,11 +1,14 @@
 """Training cost of the prior-work architectures at their authors' size, fp32 and bf16.
 
     python benchmarks/prior_models.py [--repeats 3] [--batch 100] [--frames 150]
+                                      [--models erd lstm3lr srnn]
 
-One training iteration as their code runs it: a batch of 100 windows of 150 frames, each
-frame predicting the next (ERD, LSTM-3LR; 1000-unit peephole LSTMs), squared error,
-backward, global-norm clip 25, an SGD step. Prints ms/iteration per model and precision,
-side by side in this process, and what the authors' 15,000 iterations would take.
+One training iteration as ``experiment=erd|lstm3lr|srnn`` runs it: a batch of 100 windows
+of 150 frames, each frame predicting the next through the model's own ``training_loss``
+(truncated back-propagation over the last 100 steps; S-RNN's per-node-type clipping),
+backward, the global-norm clip 25 of ERD and LSTM-3LR, a momentum step. Prints
+ms/iteration per model and precision, measured side by side in this process (round-robin,
+so drift hits every variant alike), and what the authors' 15,000 iterations would take.
 """
 
 from __future__ import annotations
@@ -16,24 +19,28 @@ import time
 
 import torch
 
+from motionlab.data.synthetic import STILL_COLUMNS
 from motionlab.models.erd import ERD
 from motionlab.models.lstm3lr import LSTM3LR
+from motionlab.models.srnn import SRNN
+from motionlab.optim import VelocitySGD
 
 ITERATIONS = 15_000
+#: the release's standardised columns (all but the constant ones): 54
+RAW_COLUMNS = [c for c in range(99) if c not in STILL_COLUMNS]
+MODELS = {
+    "erd": ("ERD", lambda: ERD(54), 25.0),
+    "lstm3lr": ("LSTM-3LR", lambda: LSTM3LR(54), 25.0),
+    "srnn": ("S-RNN", lambda: SRNN(54, RAW_COLUMNS), None),  # clips per node type itself
+}
 
 
-def iteration(model: torch.nn.Module, window: torch.Tensor, bf16: bool) -> None:
-    optimizer = torch.optim.SGD(model.parameters(), lr=1e-3, momentum=0.99)
+def iteration(model: torch.nn.Module, optimizer, window: torch.Tensor, bf16: bool, clip) -> None:
     with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
-        state = model.initial_state(len(window), window)
-        predictions = []
-        for t in range(window.shape[1] - 1):
-            prediction, state = model.step(window[:, t], state)
-            predictions.append(prediction)
-        predicted = torch.stack(predictions, 1).float()
-    loss = ((predicted - window[:, 1:]) ** 2).sum(dim=(1, 2)).mean()
+        loss = model.training_loss(window)
     loss.backward()
-    torch.nn.utils.clip_grad_norm_(model.parameters(), 25.0)
+    if clip is not None:
+        torch.nn.utils.clip_grad_norm_(model.parameters(), clip)
     optimizer.step()
     optimizer.zero_grad()
 
@@ -43,19 +50,24 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--batch", type=int, default=100)
     parser.add_argument("--frames", type=int, default=150)
+    parser.add_argument("--models", nargs="+", choices=list(MODELS), default=list(MODELS))
     args = parser.parse_args()
     torch.manual_seed(0)
     window = torch.randn(args.batch, args.frames + 1, 54)
-    variants = [
-        (f"{name}, {'bf16' if bf16 else 'fp32'}", build(54), bf16)
-        for name, build in (("ERD", ERD), ("LSTM-3LR", LSTM3LR))
-        for bf16 in (False, True)
-    ]
-    times: dict[str, list[float]] = {name: [] for name, _, _ in variants}
-    for _ in range(args.repeats):  # round-robin, so drift hits every variant alike
-        for name, model, bf16 in variants:
+    variants = []
+    for key in args.models:
+        name, build, clip = MODELS[key]
+        for bf16 in (False, True):
+            model = build()
+            optimizer = VelocitySGD(model.parameters(), lr=1e-3, momentum=0.99)
+            variants.append((f"{name}, {'bf16' if bf16 else 'fp32'}", model, optimizer, bf16, clip))
+    times: dict[str, list[float]] = {v[0]: [] for v in variants}
+    for _, model, optimizer, bf16, clip in variants:  # untimed: one-time loading (the C++
+        iteration(model, optimizer, window[:, :12], bf16, clip)  # extension) and allocation
+    for _ in range(args.repeats):
+        for name, model, optimizer, bf16, clip in variants:
             start = time.perf_counter()
-            iteration(model, window, bf16)
+            iteration(model, optimizer, window, bf16, clip)
             times[name].append(time.perf_counter() - start)
     print(f"threads {torch.get_num_threads()}, batch {args.batch}, {args.frames} frames")
     print(f"{'model':<18} {'ms/iteration':>13} {'15k iterations (h)':>19}")
