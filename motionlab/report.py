@@ -120,6 +120,9 @@ def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
 #: Differences from a published cell larger than this are listed with their likely causes.
 NOTABLE = 0.05
 PAPER_STEPS = 100_000
+#: Rows whose models were trained for another length: the prior-work rows, 15,000
+#: iterations in the S-RNN authors' code (``conf/experiment/erd.yaml`` etc.).
+AUTHORS_STEPS = {"ERD": 15_000, "LSTM-3LR": 15_000, "SRNN": 15_000}
 
 
 def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> list[str]:
@@ -145,11 +148,11 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
         return [*lines, "None.", ""]
     for (table, row, action), cells in far.items():
         causes = []
-        short = sorted(s for s in steps.get(row, ()) if s < PAPER_STEPS)
+        full = AUTHORS_STEPS.get(row, PAPER_STEPS)
+        short = sorted(s for s in steps.get(row, ()) if s < full)
         if short:
-            causes.append(
-                f"trained {', '.join(map(str, short))} of the paper's {PAPER_STEPS} steps"
-            )
+            whose = "its authors'" if row in AUTHORS_STEPS else "the paper's"
+            causes.append(f"trained {', '.join(map(str, short))} of {whose} {full} steps")
         if row in absent_training:
             causes.append(f"trained without {absent_training[row]} absent training recordings")
         if table == "Table 2" and row == "Zero-velocity":

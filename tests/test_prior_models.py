@@ -355,6 +355,8 @@ def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) ->
     for row, printed in paper.items():
         assert float(by_row[row]["paper"]) == pytest.approx(printed)
         assert by_row[row]["ours"] not in ("", None)
+    far = (out / "report.md").read_text().split("from the paper")[1]
+    assert "SRNN, walking" in far and "trained 3 of its authors' 15000 steps" in far
 
 
 @pytest.mark.parametrize(

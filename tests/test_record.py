@@ -39,3 +39,18 @@ def test_every_recorded_run_says_how_it_was_made() -> None:
         if results["step"]:  # trained rows: the record's budget
             assert results["step"] == 10_000 and made["precision"] == "bf16-mixed", file
             assert results["seed"] == 0, file
+
+
+PRIOR_WALKING = REPO / "benchmarks" / "prior_walking"
+
+
+@pytest.mark.skipif(
+    not list(PRIOR_WALKING.rglob("results.json")), reason="no prior-work walking runs"
+)
+def test_the_prior_work_walking_report_is_the_report_of_its_runs(tmp_path: Path) -> None:
+    markdown = tmp_path / "prior" / "REPORT.md"
+    write_report(PRIOR_WALKING, out=tmp_path / "prior", markdown_path=markdown)
+    assert markdown.read_text() == (PRIOR_WALKING / "REPORT.md").read_text(), (
+        "REPORT.md is stale: python -m motionlab.report benchmarks/prior_walking "
+        "--markdown benchmarks/prior_walking/REPORT.md"
+    )
