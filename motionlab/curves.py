@@ -15,6 +15,7 @@ from __future__ import annotations
 import csv
 import re
 import sys
+from collections import Counter, defaultdict
 from pathlib import Path
 
 #: The in-training Euler-angle scalars: val/<action>/<ms>ms.
@@ -65,19 +66,6 @@ def read_curves(path: Path) -> dict[str, dict[int, dict[int, float]]]:
     return curves
 
 
-def main(argv: list[str] | None = None) -> None:
-    folders = [Path(a) for a in (sys.argv[1:] if argv is None else argv)]
-    if not folders:
-        raise SystemExit("usage: python -m motionlab.curves RUN_DIR [RUN_DIR ...]")
-    for folder in folders:
-        written = write_curves(folder)
-        print(f"wrote {written}" if written else f"{folder}: no in-training evaluation logged")
-
-
-if __name__ == "__main__":
-    main()
-
-
 #: The horizons the report follows through training.
 SHOWN_MS = (80, 400, 1000)
 
@@ -88,30 +76,24 @@ def row_curves(runs: list[dict]) -> dict[str, dict[int, dict[int, float]]]:
     ``validation.csv``; steps that not every action reached are left out."""
     from motionlab.evaluation.results import counts_for, paper_row
 
-    gathered: dict[str, dict[int, dict[int, list[float]]]] = {}
-    actions: dict[str, int] = {}
+    gathered: dict[tuple[str, int, int], list[float]] = defaultdict(list)
+    actions: Counter[str] = Counter()
     for results in runs:
         path = Path(results["_file"]).with_name(FILE)
         if not path.is_file():
             continue
         row = paper_row(results)
         for action, by_ms in read_curves(path).items():
-            if not counts_for(results, action):
-                continue
-            actions[row] = actions.get(row, 0) + 1
-            for ms, by_step in by_ms.items():
-                if ms in SHOWN_MS:
-                    for step, error in by_step.items():
-                        gathered.setdefault(row, {}).setdefault(ms, {}).setdefault(step, []).append(
-                            error
-                        )
-    return {
-        row: {
-            ms: {s: sum(v) / len(v) for s, v in by_step.items() if len(v) == actions[row]}
-            for ms, by_step in by_ms.items()
-        }
-        for row, by_ms in gathered.items()
-    }
+            if counts_for(results, action):
+                actions[row] += 1
+                for ms in SHOWN_MS:
+                    for step, error in by_ms.get(ms, {}).items():
+                        gathered[(row, ms, step)].append(error)
+    curves: dict[str, dict[int, dict[int, float]]] = {}
+    for (row, ms, step), errors in sorted(gathered.items()):
+        if len(errors) == actions[row]:
+            curves.setdefault(row, {}).setdefault(ms, {})[step] = sum(errors) / len(errors)
+    return curves
 
 
 def curves_section(curves: dict[str, dict[int, dict[int, float]]], figure: str | None) -> list[str]:
@@ -139,3 +121,16 @@ def curves_section(curves: dict[str, dict[int, dict[int, float]]], figure: str |
     if figure:
         lines += [f"![Error by training step]({figure})", ""]
     return lines
+
+
+def main(argv: list[str] | None = None) -> None:
+    folders = [Path(a) for a in (sys.argv[1:] if argv is None else argv)]
+    if not folders:
+        raise SystemExit("usage: python -m motionlab.curves RUN_DIR [RUN_DIR ...]")
+    for folder in folders:
+        written = write_curves(folder)
+        print(f"wrote {written}" if written else f"{folder}: no in-training evaluation logged")
+
+
+if __name__ == "__main__":
+    main()

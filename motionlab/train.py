@@ -16,6 +16,7 @@ checkpoints (one per evaluation, plus last.ckpt), and results.json of the final 
 from __future__ import annotations
 
 import json
+import shutil
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
@@ -165,12 +166,12 @@ def main(cfg: DictConfig) -> None:
     if not results:  # a data-parallel run's other processes
         return
     print_and_write(results, cfg.paths.run_dir)
-    run_dir = Path(str(cfg.paths.run_dir))
-    write_curves(run_dir)
+    curves = write_curves(Path(str(cfg.paths.run_dir)))
     record = record_folder(cfg, results)
     if record is not None:
         print_and_write(results, record, quiet=True)
-        write_curves(run_dir, record)
+        if curves is not None:
+            shutil.copyfile(curves, record / curves.name)
 
 
 if __name__ == "__main__":

@@ -94,10 +94,11 @@ class NextFrameForecaster(Forecaster):
         state = self.initial_state(len(inputs), inputs)
         outputs = []
         with over_sequence(self.deferrable_cells(), steps, inputs):
-            for t in range(steps):
-                with self.recurrence_frozen(t < frozen):
-                    output, state = step(inputs[:, t], state)
-                outputs.append(output)
+            for first, last, freeze in ((0, frozen, True), (frozen, steps, False)):
+                with self.recurrence_frozen(freeze):
+                    for t in range(first, last):
+                        output, state = step(inputs[:, t], state)
+                        outputs.append(output)
         return outputs
 
     def lstm_cells(self) -> list[PeepholeLSTMCell]:

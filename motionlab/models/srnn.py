@@ -41,7 +41,7 @@ from torch import nn
 
 from motionlab.errors import ConfigError
 from motionlab.models.lstm import PeepholeLSTMCell, uniform_linear
-from motionlab.models.next_frame import NextFrameForecaster
+from motionlab.models.next_frame import NextFrameForecaster, squared_error
 
 #: Each node's raw exp-map columns (of the release's 99).
 BODY_PARTS: dict[str, tuple[int, ...]] = {
@@ -238,12 +238,9 @@ class SRNN(NextFrameForecaster):
         losses = []
         for nodes in self.types.values():
             errors = [
-                (
-                    (torch.stack([o[n] for o in per_step], dim=1) - targets[..., self.columns(n)])
-                    ** 2
+                squared_error(
+                    torch.stack([o[n] for o in per_step], dim=1), targets[..., self.columns(n)]
                 )
-                .sum(dim=(1, 2))
-                .mean()
                 for n in nodes
             ]
             losses.append(sum(errors) / len(nodes))
@@ -260,9 +257,7 @@ class SRNN(NextFrameForecaster):
         summed = [torch.zeros_like(p) for p in params]
         for loss in losses:
             grads = torch.autograd.grad(loss, params, retain_graph=True, allow_unused=True)
-            norm = torch.linalg.vector_norm(
-                torch.stack([torch.linalg.vector_norm(g) for g in grads if g is not None])
-            )
+            norm = torch.nn.utils.get_total_norm([g for g in grads if g is not None])
             scale = torch.where(norm >= self.type_grad_clip, self.type_grad_clip / norm, 1.0)
             for into, grad in zip(summed, grads, strict=True):
                 if grad is not None:
