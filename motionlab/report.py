@@ -88,15 +88,28 @@ def gather(runs: list[dict[str, Any]]) -> dict[tuple[str, str], Cell]:
 
 def average_cell(
     cells: dict[tuple[str, str], Cell], row: str, actions: tuple[str, ...]
-) -> tuple[Cell, int]:
-    """Our average over the actions we have numbers for, and how many those are."""
-    have = [cells[(row, a)] for a in actions if (row, a) in cells]
+) -> tuple[Cell, list[str]]:
+    """Our average over the actions we have numbers for, and which actions those are."""
+    have = [a for a in actions if (row, a) in cells]
     average = Cell()
     for ms in PAPER_MS:
-        means = [c.mean(ms) for c in have if c.mean(ms) is not None]
+        means = [cells[(row, a)].mean(ms) for a in have if cells[(row, a)].mean(ms) is not None]
         if means:
             average.values[ms] = [statistics.fmean(means)]
-    return average, len(have)
+    return average, have
+
+
+def published_average(
+    paper: dict[tuple[str, str], dict[int, float]], row: str, actions: list[str]
+) -> dict[int, float] | None:
+    """The paper's cells for ``row`` averaged over ``actions``; the printed average when
+    those are all 15 (or when we have none). An average over fewer actions than the
+    paper's is only comparable with the paper's mean over the same actions."""
+    if not actions or len(actions) == len(ACTIONS):
+        return paper.get((row, "average"))
+    if any((row, a) not in paper for a in actions):
+        return None
+    return {ms: statistics.fmean(paper[(row, a)][ms] for a in actions) for ms in PAPER_MS}
 
 
 def _signed(difference: float) -> str:
@@ -140,9 +153,12 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
             if absent:
                 absent_training[row] = max(absent_training.get(row, 0), len(absent))
     far: dict[tuple[str, str, str], list[str]] = defaultdict(list)
+    far_ms: dict[tuple[str, str, str], list[tuple[str, float]]] = defaultdict(list)
     for table, row, action, ms, *_, diff in csv_rows[1:]:
         if diff and abs(float(diff)) > NOTABLE:
             far[(table, row, action)].append(f"{ms} ms {float(diff):+.2f}")
+            far_ms[(table, row, action)].append((ms, float(diff)))
+    zero_velocity_off = _zero_velocity_differences(csv_rows)
     lines = [f"## Cells more than {NOTABLE} from the paper", ""]
     if not far:
         return [*lines, "None.", ""]
@@ -154,12 +170,65 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
             whose = "its authors'" if row in AUTHORS_STEPS else "the paper's"
             causes.append(f"trained {', '.join(map(str, short))} of {whose} {full} steps")
         if row in absent_training:
-            causes.append(f"trained without {absent_training[row]} absent training recordings")
+            absent = absent_training[row]
+            causes.append(
+                f"trained without {absent} absent training recording{'s' * (absent != 1)}"
+            )
         if table == "Table 2" and row == "Zero-velocity":
-            causes.append("the paper's Table 2 zero-velocity row is not the protocol's output")
+            causes.append(
+                "the paper's Table 2 zero-velocity row is not the protocol's output: it needs "
+                "no training, and the same code reproduces Table 1's zero-velocity exactly"
+            )
+        elif row != "Zero-velocity":
+            same_way = [
+                f"{ms} ms {zero:+.2f}"
+                for ms, diff in far_ms[(table, row, action)]
+                if (zero := zero_velocity_off.get((action, ms))) is not None
+                and abs(zero) > NOTABLE
+                and (zero > 0) == (diff > 0)
+            ]
+            if same_way:
+                causes.append(
+                    "the paper's own zero-velocity cell is off the same way: " + ", ".join(same_way)
+                )
         reason = "; ".join(causes) if causes else "no cause the runs show"
         lines.append(f"- {table}, {row}, {action}: {', '.join(cells)} ({reason})")
-    return [*lines, ""]
+    return [*lines, "", *_zero_velocity_agreement(csv_rows, zero_velocity_off)]
+
+
+def _zero_velocity_agreement(
+    csv_rows: list[list[str]], zero_velocity_off: dict[tuple[str, str], float]
+) -> list[str]:
+    """How far Table 2's trained cells are from the paper, split by whether the paper's
+    zero-velocity cell for the same action and horizon is the protocol's: the evidence
+    for reading a far Table 2 cell as the paper's printing rather than our training."""
+    split: dict[bool, list[float]] = {True: [], False: []}
+    for table, row, action, ms, *_, diff in csv_rows[1:]:
+        zero = zero_velocity_off.get((action, ms))
+        trained = row != "Zero-velocity" and action != "average"
+        if table == "Table 2" and trained and diff and zero is not None:
+            split[abs(zero) <= NOTABLE].append(abs(float(diff)))
+    if not split[True] or not split[False]:
+        return []
+    return [
+        f"Table 2's trained cells, by whether the paper's zero-velocity cell for the same "
+        f"action and horizon is within {NOTABLE} of what the protocol computes: where it "
+        f"is, ours are a median {statistics.median(split[True]):.2f} from the paper's "
+        f"({len(split[True])} cells); where it is not, "
+        f"{statistics.median(split[False]):.2f} ({len(split[False])} cells).",
+        "",
+    ]
+
+
+def _zero_velocity_differences(csv_rows: list[list[str]]) -> dict[tuple[str, str], float]:
+    """Our zero-velocity minus the paper's, by (action, ms). Zero-velocity needs no training,
+    so where its printed cell is off, the paper's other cells for that action and horizon
+    were scored on something else than the protocol gives, and are off with it."""
+    return {
+        (action, ms): float(diff)
+        for _, row, action, ms, *_, diff in csv_rows[1:]
+        if row == "Zero-velocity" and diff
+    }
 
 
 def runs_section(runs: list[dict[str, Any]]) -> list[str]:
@@ -211,12 +280,13 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
             ]
             lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
             for row in [*rows, *extra]:
-                if action == "average":  # the paper's average is over all 15 actions
-                    ours, count = average_cell(cells, row, ACTIONS)
-                    label = f"{row} ({count} of {len(ACTIONS)} actions)" if count else row
+                if action == "average":
+                    ours, have = average_cell(cells, row, ACTIONS)
+                    label = f"{row} ({len(have)} of {len(ACTIONS)} actions)" if have else row
+                    theirs = published_average(paper, row, have)
                 else:
                     ours, label = cells.get((row, action)), row
-                theirs = paper.get((row, action))
+                    theirs = paper.get((row, action))
                 diffs = []
                 for ms in PAPER_MS:
                     mine = ours.mean(ms) if ours is not None else None
@@ -246,6 +316,10 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
             lines.append("")
         if table == "Table 2":
             lines += [
+                "Average: a row with numbers for fewer than all 15 actions is set beside "
+                "the paper's cells averaged over the same actions, not its printed "
+                "15-action average.",
+                "",
                 "The paper's Table 2 zero-velocity row is not what the official protocol "
                 "computes (its greeting and phoning cells are identical); ours is the "
                 "protocol's.",

@@ -11,7 +11,7 @@ from hydra import compose, initialize_config_dir
 
 from hydra_plugins.motionlab_table_sweeper.table_sweeper import table_jobs
 from motionlab.reference import PAPER_MS, published, table_layout
-from motionlab.report import build_report, write_report
+from motionlab.report import build_report, differences_section, write_report
 from motionlab.train import train
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -139,8 +139,54 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     assert erd.count("—") == 8 and "0.93" in erd  # never run: ours and diff missing
     table = {(r[1], r[2], r[3]): r for r in rows[1:]}
     assert table[("Residual sup. (MA)", "walking", "80")][6] == "2"
+    # an average over 2 of the 15 actions sits beside the paper's mean of the same 2
+    average = next(
+        x
+        for x in markdown.split("## Table 2 — average")[1].splitlines()
+        if x.startswith("| Residual sup. (MA) (2 of 15 actions) |")
+    )
+    same_two = (paper[80] + published()[("Residual sup. (MA)", "eating")][80]) / 2
+    assert float(table[("Residual sup. (MA)", "average", "80")][7]) == pytest.approx(
+        same_two, abs=0.006
+    )
+    assert f"{(0.35 + 0.20) / 2 - same_two:+.2f}" in average
     assert table[("Untied (MA)", "smoking", "400")][4] == ""
     assert float(table[("Residual (SA)", "eating", "80")][4]) == pytest.approx(0.60)
+
+
+def test_far_cells_name_the_papers_own_zero_velocity_when_it_is_off_the_same_way() -> None:
+    """A trained cell far from the paper shares its cause with the paper's zero-velocity
+    cell for that action and horizon only where that cell is off too, and the same way."""
+    paper = published()
+
+    def run(row: str, shift: dict[str, float]) -> dict:
+        return {
+            "row": row,
+            "trained_on": "all",
+            "step": 100,
+            "actions": {
+                a: {str(ms): paper[(row, a)][ms] + d for ms in PAPER_MS} for a, d in shift.items()
+            },
+        }
+
+    # sitting: the printed zero-velocity is 0.3 above ours; posing: printed exactly
+    zero = run("Zero-velocity", {"sitting": -0.3, "posing": 0.0})
+    trained = run("Residual sup. (MA)", {"sitting": -0.2, "posing": -0.1})
+
+    def far_cells(*runs: dict) -> list[str]:
+        return differences_section(list(runs), build_report(list(runs))[1])
+
+    far = far_cells(zero, trained)
+    sitting = next(x for x in far if "Residual sup. (MA), sitting" in x)
+    assert "own zero-velocity cell is off the same way: 80 ms -0.30" in sitting
+    assert "400 ms -0.30" in sitting
+    posing = next(x for x in far if "Residual sup. (MA), posing" in x)
+    assert "zero-velocity" not in posing
+    summary = next(x for x in far if x.startswith("Table 2's trained cells"))
+    assert "median 0.10 from the paper's (4 cells); where it is not, 0.20 (4 cells)" in summary
+    # off the other way: not the same cause
+    far = far_cells(zero, run("Residual sup. (MA)", {"sitting": 0.2}))
+    assert "zero-velocity" not in next(x for x in far if "(MA), sitting" in x)
 
 
 def test_report_command_writes_files(tmp_path: Path) -> None:
