@@ -269,7 +269,12 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
     csv_rows = [["table", "row", "action", "ms", "ours", "ours_std", "runs", "paper", "diff"]]
     paper_rows = {r for rows, _ in table_layout().values() for r in rows}
     for table, (rows, actions) in table_layout().items():
-        extra = [r for r in our_rows if r not in paper_rows]
+        # rows of our own (a study, a researcher's model) in the tables they have numbers for
+        extra = [
+            r
+            for r in our_rows
+            if r not in paper_rows and any((r, a) in cells for a in actions if a != "average")
+        ]
         for action in actions:
             lines += [f"## {table} — {action}", ""]
             header = [

@@ -125,9 +125,13 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     )
     fake_results(tmp_path / "2", "Residual (SA)", "walking", {"walking": 0.50})
     fake_results(tmp_path / "3", "Residual (SA)", "eating", {"eating": 0.60, "walking": 9.0})
+    fake_results(tmp_path / "4", "my study", "walking", {"walking": 0.45})
     markdown, rows = build_report(
-        [json.loads(p.read_text()) for p in sorted(tmp_path.glob("[0-3]/results.json"))]
+        [json.loads(p.read_text()) for p in sorted(tmp_path.glob("[0-4]/results.json"))]
     )
+    # a row of our own shows in the tables it has numbers for, and only there
+    assert "| my study | 0.45 |" in markdown.split("## Table 1 — walking")[1].split("##")[0]
+    assert "my study" not in markdown.split("## Table 2")[1]
     walking = markdown.split("## Table 1 — walking")[1].split("##")[0]
     paper = published()[("Residual sup. (MA)", "walking")]
     line = next(x for x in walking.splitlines() if x.startswith("| Residual sup. (MA) |"))
