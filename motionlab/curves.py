@@ -96,6 +96,30 @@ def row_curves(runs: list[dict]) -> dict[str, dict[int, dict[int, float]]]:
     return curves
 
 
+def late_swing(runs: list[dict]) -> dict[tuple[str, str, int], tuple[float, float, int]]:
+    """(row, action, ms) -> the lowest and highest in-training error over the second half
+    of training, and the step that half starts at. A final checkpoint's distance from a
+    published cell means little when the run's own checkpoints swing across that cell."""
+    from motionlab.evaluation.results import counts_for, paper_row
+
+    errors: dict[tuple[str, str, int], list[float]] = defaultdict(list)
+    starts: dict[tuple[str, str, int], int] = {}
+    for results in runs:
+        path = Path(results["_file"]).with_name(FILE) if "_file" in results else None
+        if path is None or not path.is_file():
+            continue
+        row = paper_row(results)
+        for action, by_ms in read_curves(path).items():
+            if not counts_for(results, action):
+                continue
+            for ms, by_step in by_ms.items():
+                half = max(by_step) // 2
+                late = [error for step, error in by_step.items() if step >= half]
+                errors[(row, action, ms)] += late
+                starts[(row, action, ms)] = min(starts.get((row, action, ms), half), half)
+    return {key: (min(e), max(e), starts[key]) for key, e in errors.items() if e}
+
+
 def curves_section(curves: dict[str, dict[int, dict[int, float]]], figure: str | None) -> list[str]:
     """The report's table of the in-training evaluation: each row's error (averaged over
     its actions) every 1000 steps."""

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from motionlab.curves import curves_section, row_curves
+from motionlab.curves import curves_section, late_swing, row_curves
 from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.results import counts_for, paper_row
@@ -153,12 +153,13 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
             if absent:
                 absent_training[row] = max(absent_training.get(row, 0), len(absent))
     far: dict[tuple[str, str, str], list[str]] = defaultdict(list)
-    far_ms: dict[tuple[str, str, str], list[tuple[str, float]]] = defaultdict(list)
-    for table, row, action, ms, *_, diff in csv_rows[1:]:
+    far_ms: dict[tuple[str, str, str], list[tuple[str, float, float]]] = defaultdict(list)
+    for table, row, action, ms, *_, paper, diff in csv_rows[1:]:
         if diff and abs(float(diff)) > NOTABLE:
             far[(table, row, action)].append(f"{ms} ms {float(diff):+.2f}")
-            far_ms[(table, row, action)].append((ms, float(diff)))
+            far_ms[(table, row, action)].append((ms, float(diff), float(paper)))
     zero_velocity_off = _zero_velocity_differences(csv_rows)
+    swing = late_swing(runs)
     lines = [f"## Cells more than {NOTABLE} from the paper", ""]
     if not far:
         return [*lines, "None.", ""]
@@ -182,7 +183,7 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
         elif row != "Zero-velocity":
             same_way = [
                 f"{ms} ms {zero:+.2f}"
-                for ms, diff in far_ms[(table, row, action)]
+                for ms, diff, _ in far_ms[(table, row, action)]
                 if (zero := zero_velocity_off.get((action, ms))) is not None
                 and abs(zero) > NOTABLE
                 and (zero > 0) == (diff > 0)
@@ -191,6 +192,17 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
                 causes.append(
                     "the paper's own zero-velocity cell is off the same way: " + ", ".join(same_way)
                 )
+        crossed = [
+            (ms, *swing[(row, action, int(ms))])
+            for ms, _, paper in far_ms[(table, row, action)]
+            if (row, action, int(ms)) in swing
+            and swing[(row, action, int(ms))][0] <= paper <= swing[(row, action, int(ms))][1]
+        ]
+        if crossed:
+            causes.append(
+                f"the paper's cell is inside this run's own swing from step {crossed[0][3]} "
+                "on: " + ", ".join(f"{ms} ms {lo:.2f}–{hi:.2f}" for ms, lo, hi, _ in crossed)
+            )
         reason = "; ".join(causes) if causes else "no cause the runs show"
         lines.append(f"- {table}, {row}, {action}: {', '.join(cells)} ({reason})")
     return [*lines, "", *_zero_velocity_agreement(csv_rows, zero_velocity_off)]

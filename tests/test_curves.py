@@ -58,3 +58,17 @@ def test_the_report_shows_each_rows_curve_averaged_over_its_actions(tmp_path: Pa
     section = markdown.split("## During training")[1].split("##")[0]
     assert "| Zero noise (SA) | 1000 | 2.00 | 3.00 |" in section  # (1+3)/2, (2+4)/2
     assert (runs / "training.png").is_file()
+
+
+def test_a_far_cell_inside_the_runs_own_swing_says_so(tmp_path: Path) -> None:
+    """The paper's Residual (SA) walking cells are 0.60 at 160 ms and 0.95 at 320 ms; the
+    final checkpoint is far from both, but the run crossed 0.60 in its second half."""
+    folder = tmp_path / "runs" / "walking"
+    _results(folder, "Residual (SA)", "walking")
+    log_validation(folder, {"walking": {160: [0.9, 0.65, 0.55, 0.5], 320: [0.7] * 4}})
+    write_curves(folder)
+    write_report(tmp_path / "runs")
+    far = (tmp_path / "runs" / "report.md").read_text().split("from the paper")[1]
+    line = next(x for x in far.splitlines() if "Residual (SA), walking" in x)
+    assert "160 ms -0.10" in line and "320 ms -0.25" in line
+    assert "inside this run's own swing from step 2000 on: 160 ms 0.50–0.65)" in line
