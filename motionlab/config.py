@@ -14,6 +14,7 @@ from omegaconf import DictConfig
 
 from motionlab.data import DataError, MotionData, load_motion_data
 from motionlab.data.cache import default_cache_dir
+from motionlab.data.h36m import TRAIN_SUBJECTS
 from motionlab.data.synthetic import ensure_synthetic_release
 from motionlab.errors import ConfigError
 from motionlab.evaluation.intervals import Bootstrap
@@ -44,6 +45,7 @@ def data_arguments(cfg: DictConfig) -> dict[str, Any]:
         "allow_missing": bool(cfg.allow_missing),
         "cache_dir": to_absolute_path(str(cfg.cache_dir)) if cfg.cache_dir else None,
         "both_phases": bool(cfg.get("both_phases", False)),
+        "train_subjects": tuple(int(s) for s in cfg.get("train_subjects", TRAIN_SUBJECTS)),
     }
 
 

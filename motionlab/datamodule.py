@@ -9,7 +9,7 @@ import torch
 from torch.utils.data import DataLoader
 
 from motionlab.data.dataset import MotionData, load_motion_data
-from motionlab.data.h36m import FRAME_MS
+from motionlab.data.h36m import FRAME_MS, TRAIN_SUBJECTS
 from motionlab.data.normalization import Normalization
 from motionlab.data.sampling import EpochWindows, TrainingWindows
 from motionlab.data.windows import SOURCE_FRAMES
@@ -36,6 +36,7 @@ class MotionDataModule(L.LightningDataModule):
         windows: str = "random",
         window_frames: int | None = None,
         window_stride: int = 100,
+        train_subjects: tuple[int, ...] = TRAIN_SUBJECTS,
     ) -> None:
         super().__init__()
         self.path, self.actions, self.one_hot = path, actions, one_hot
@@ -50,6 +51,7 @@ class MotionDataModule(L.LightningDataModule):
         self.both_phases, self.windows = both_phases, windows
         self.window_frames = window_frames or SOURCE_FRAMES + self.target_frames
         self.window_stride = window_stride
+        self.train_subjects = train_subjects
         self.data: MotionData | None = None
 
     def prepare_data(self) -> None:
@@ -66,6 +68,7 @@ class MotionDataModule(L.LightningDataModule):
                 self.cache_dir,
                 normalization=self.normalization,
                 both_phases=self.both_phases,
+                train_subjects=self.train_subjects,
             )
         return self.data
 

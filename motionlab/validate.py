@@ -14,7 +14,7 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from motionlab.data.h36m import FRAME_MS
+from motionlab.data.h36m import FRAME_MS, TRAIN_SUBJECTS
 from motionlab.data.windows import MAX_FUTURE_FRAMES, PROTOCOLS
 from motionlab.errors import ConfigError
 
@@ -58,6 +58,11 @@ TRAIN_RULES: list[Rule] = [
     ("num_workers", lambda v: _whole(v) and v >= 0, "0 or a positive whole number"),
     ("eval_horizon_ms", _horizon, HORIZON),
     ("data.horizon_ms", _horizon, HORIZON),
+    (
+        "data.train_subjects",
+        lambda v: bool(v) and all(s in TRAIN_SUBJECTS for s in v) and len(set(v)) == len(v),
+        "a list of distinct training subjects from " + ", ".join(map(str, TRAIN_SUBJECTS)),
+    ),
 ]
 
 

@@ -169,3 +169,17 @@ def test_changed_file_is_read_again(tmp_path: Path) -> None:
     (path / "S1" / "walking_1.txt").write_text((GOOD_LINE.replace("0.1", "0.7") + "\n") * 4)
     again = load_recordings(path, [WALK], cache_dir=cache).sequences[WALK]
     assert again.shape == (4, 99) and again[0, 0] == np.float32(0.7)
+
+
+def test_training_on_some_subjects_reads_and_standardises_only_theirs(
+    small_release: Path, tmp_path: Path
+) -> None:
+    everyone = load_motion_data(small_release, "walking", cache_dir=tmp_path)
+    some = load_motion_data(small_release, "walking", cache_dir=tmp_path, train_subjects=(1, 6))
+    assert {s.subject for s in everyone.train} == {1, 6, 7, 8, 9, 11}
+    assert {s.subject for s in some.train} == {1, 6}
+    assert some.test.keys() == everyone.test.keys()  # the test subject is never narrowed
+    raw = load_recordings(small_release, [s for s in everyone.train if s.subject in (1, 6)])
+    frames = np.concatenate(list(raw.sequences.values()))  # at 50 Hz, as the official code
+    assert np.allclose(some.normalization.mean, frames.mean(axis=0), atol=1e-5)
+    assert not np.allclose(some.normalization.mean, everyone.normalization.mean)

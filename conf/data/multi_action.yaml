@@ -9,3 +9,4 @@ windows: random        # training windows: random (the paper's endless stream) o
 window_frames: null    # frames per training window; null: 50 observed + the loss horizon
 window_stride: 100     # strided: frames between window starts
 both_phases: false     # true: also train on each recording's other 25 fps phase (prior work)
+train_subjects: [1, 6, 7, 8, 9, 11]  # the subjects trained on (5 is the test subject)

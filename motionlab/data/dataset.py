@@ -98,8 +98,12 @@ def load_motion_data(
     normalization: Normalization | None = None,
     with_train: bool = True,
     both_phases: bool = False,
+    train_subjects: tuple[int, ...] = TRAIN_SUBJECTS,
 ) -> MotionData:
     """Read, subsample to 25 fps and standardise the recordings of the actions in use.
+
+    ``train_subjects`` narrows training to some of the six training subjects (an ablation:
+    does one subject's data help or hurt?); the statistics then come from those alone.
 
     ``both_phases`` also keeps each training recording's other phase of the 2x subsampling
     (50 Hz frames 1, 3, 5, ...), as a second sequence, as the prior-work code trained.
@@ -108,7 +112,7 @@ def load_motion_data(
     own, so evaluating a trained model reads only the test subject).
     """
     actions = resolve_actions(actions)
-    train_ids = sequence_ids(TRAIN_SUBJECTS, actions) if with_train or normalization is None else []
+    train_ids = sequence_ids(train_subjects, actions) if with_train or normalization is None else []
     test_ids = sequence_ids((TEST_SUBJECT,), actions)
     recordings = load_recordings(path, train_ids + test_ids, allow_missing, cache_dir)
     raw_train = {s: x for s, x in recordings.sequences.items() if s.subject != TEST_SUBJECT}
