@@ -142,7 +142,8 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
     """Every cell further than ``NOTABLE`` from the paper, with what the runs show about
     it: fewer steps than the paper's, a partial release, the known Table 2 discrepancy."""
     steps: dict[str, set[int]] = defaultdict(set)
-    absent_training: dict[str, int] = {}
+    #: (row, action) -> most training recordings absent from a run that counts there
+    absent_training: dict[tuple[str, str], int] = {}
     for results in runs:
         if results.get("step"):  # a trained run: its steps and training data matter
             row = paper_row(results)
@@ -150,8 +151,10 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
             absent = [
                 r for r in results.get("missing_recordings", []) if f"S{TEST_SUBJECT}/" not in r
             ]
-            if absent:
-                absent_training[row] = max(absent_training.get(row, 0), len(absent))
+            for action in [*results["actions"], "average"]:
+                if absent and (action == "average" or counts_for(results, action)):
+                    key = (row, action)
+                    absent_training[key] = max(absent_training.get(key, 0), len(absent))
     far: dict[tuple[str, str, str], list[str]] = defaultdict(list)
     far_ms: dict[tuple[str, str, str], list[tuple[str, float, float]]] = defaultdict(list)
     for table, row, action, ms, *_, paper, diff in csv_rows[1:]:
@@ -170,8 +173,8 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
         if short:
             whose = "its authors'" if row in AUTHORS_STEPS else "the paper's"
             causes.append(f"trained {', '.join(map(str, short))} of {whose} {full} steps")
-        if row in absent_training:
-            absent = absent_training[row]
+        if (row, action) in absent_training:
+            absent = absent_training[(row, action)]
             causes.append(
                 f"trained without {absent} absent training recording{'s' * (absent != 1)}"
             )

@@ -258,3 +258,24 @@ def test_a_record_is_completed_job_by_job(tmp_path: Path, cli, tiny_table) -> No
     launched_before = len(list((tmp_path / "sweep").rglob("results.json")))
     assert sweep() == {"residual_sa/walking/seed0", "residual_sa/eating/seed0"}
     assert len(list((tmp_path / "sweep").rglob("results.json"))) == launched_before == 2
+
+
+def test_absent_training_recordings_are_counted_for_the_actions_they_belong_to() -> None:
+    """One single-action run lacks two of its recordings, another none: only the first's
+    far cells name them."""
+    paper = published()
+
+    def run(action: str, missing: list[str]) -> dict:
+        values = {str(ms): paper[("Residual (SA)", action)][ms] + 0.3 for ms in PAPER_MS}
+        return {
+            "row": "Residual (SA)",
+            "trained_on": action,
+            "step": 100,
+            "actions": {action: values},
+            "missing_recordings": missing,
+        }
+
+    runs = [run("smoking", ["S7/smoking_1.txt", "S9/smoking_2.txt"]), run("eating", [])]
+    far = differences_section(runs, build_report(runs)[1])
+    assert "trained without 2 absent training recordings" in next(x for x in far if "smoking" in x)
+    assert "absent" not in next(x for x in far if "Residual (SA), eating" in x)
