@@ -26,11 +26,11 @@ FILE = "validation.csv"
 def validation_curves(run_dir: Path) -> list[tuple[int, str, int, float]]:
     """(step, action, ms, error) of every in-training evaluation under
     ``run_dir/tensorboard``; a step logged twice (a resumed run's event files overlap)
-    keeps its last value."""
+    keeps the value written last (by wall time: file names do not sort in writing order)."""
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-    values: dict[tuple[int, str, int], float] = {}
-    for events in sorted((run_dir / "tensorboard").glob("events.out.tfevents.*")):
+    values: dict[tuple[int, str, int], tuple[float, float]] = {}  # key -> (wall time, error)
+    for events in (run_dir / "tensorboard").glob("events.out.tfevents.*"):
         accumulator = EventAccumulator(str(events), size_guidance={"scalars": 0})
         accumulator.Reload()
         for tag in accumulator.Tags()["scalars"]:
@@ -38,8 +38,10 @@ def validation_curves(run_dir: Path) -> list[tuple[int, str, int, float]]:
             if match is None or match["action"] == "average":
                 continue
             for event in accumulator.Scalars(tag):
-                values[(event.step + 1, match["action"], int(match["ms"]))] = event.value
-    return [(step, action, ms, error) for (step, action, ms), error in sorted(values.items())]
+                key = (event.step + 1, match["action"], int(match["ms"]))
+                if key not in values or event.wall_time >= values[key][0]:
+                    values[key] = (event.wall_time, event.value)
+    return [(step, action, ms, error) for (step, action, ms), (_, error) in sorted(values.items())]
 
 
 def write_curves(run_dir: Path, folder: Path | None = None) -> Path | None:

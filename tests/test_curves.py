@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 from torch.utils.tensorboard import SummaryWriter
@@ -23,10 +24,12 @@ def log_validation(run_dir: Path, values: dict[str, dict[int, list[float]]]) -> 
 
 
 def test_curves_are_read_back_from_the_events(tmp_path: Path) -> None:
-    log_validation(tmp_path, {"walking": {80: [0.5, 0.4], 1000: [1.5, 1.7]}})
-    # a resumed run's second events file logs step 1999 again: the last value counts
+    # a resumed run's second events file logs step 1999 again, later: its value counts,
+    # whatever order the file names sort in (this one's file is created first)
     with SummaryWriter(str(tmp_path / "tensorboard"), filename_suffix=".2") as writer:
-        writer.add_scalar("val/walking/80ms", 0.35, 1999)
+        writer.add_scalar("val/walking/80ms", 0.35, 1999, walltime=time.time() + 3600)
+    time.sleep(1.1)  # the first file's name, with a later creation second, sorts last
+    log_validation(tmp_path, {"walking": {80: [0.5, 0.4], 1000: [1.5, 1.7]}})
     written = write_curves(tmp_path)
     assert written == tmp_path / "validation.csv"
     curves = read_curves(written)
