@@ -138,14 +138,26 @@ PAPER_STEPS = 100_000
 AUTHORS_STEPS = {"ERD": 15_000, "LSTM-3LR": 15_000, "SRNN": 15_000}
 
 
-def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> list[str]:
-    """Every cell further than ``NOTABLE`` from the paper, with what the runs show about
-    it: fewer steps than the paper's, a partial release, the known Table 2 discrepancy."""
-    steps: dict[str, set[int]] = defaultdict(set)
+@dataclass
+class Evidence:
+    """What the runs themselves show about a cell far from the paper."""
+
+    #: row -> the step counts its trained runs stopped at
+    steps: dict[str, set[int]]
     #: (row, action) -> most training recordings absent from a run that counts there
-    absent_training: dict[tuple[str, str], int] = {}
-    for results in runs:
-        if results.get("step"):  # a trained run: its steps and training data matter
+    absent_training: dict[tuple[str, str], int]
+    #: (action, ms) -> our zero-velocity minus the paper's
+    zero_velocity_off: dict[tuple[str, str], float]
+    #: (row, action, ms) -> lowest and highest in-training error over the second half
+    swing: dict[tuple[str, str, int], tuple[float, float, int]]
+
+    @classmethod
+    def of(cls, runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> Evidence:
+        steps: dict[str, set[int]] = defaultdict(set)
+        absent_training: dict[tuple[str, str], int] = {}
+        for results in runs:
+            if not results.get("step"):  # a baseline: no training to fall short
+                continue
             row = paper_row(results)
             steps[row].add(int(results["step"]))
             absent = [
@@ -155,60 +167,70 @@ def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -
                 if absent and (action == "average" or counts_for(results, action)):
                     key = (row, action)
                     absent_training[key] = max(absent_training.get(key, 0), len(absent))
-    far: dict[tuple[str, str, str], list[str]] = defaultdict(list)
-    far_ms: dict[tuple[str, str, str], list[tuple[str, float, float]]] = defaultdict(list)
-    for table, row, action, ms, *_, paper, diff in csv_rows[1:]:
-        if diff and abs(float(diff)) > NOTABLE:
-            far[(table, row, action)].append(f"{ms} ms {float(diff):+.2f}")
-            far_ms[(table, row, action)].append((ms, float(diff), float(paper)))
-    zero_velocity_off = _zero_velocity_differences(csv_rows)
-    swing = late_swing(runs)
-    lines = [f"## Cells more than {NOTABLE} from the paper", ""]
-    if not far:
-        return [*lines, "None.", ""]
-    for (table, row, action), cells in far.items():
+        return cls(steps, absent_training, _zero_velocity_differences(csv_rows), late_swing(runs))
+
+    def causes(
+        self, table: str, row: str, action: str, cells: list[tuple[str, float, float]]
+    ) -> list[str]:
+        """The causes for one (table, row, action)'s far cells, each ``(ms, diff, paper)``."""
         causes = []
         full = AUTHORS_STEPS.get(row, PAPER_STEPS)
-        short = sorted(s for s in steps.get(row, ()) if s < full)
+        short = sorted(s for s in self.steps.get(row, ()) if s < full)
         if short:
             whose = "its authors'" if row in AUTHORS_STEPS else "the paper's"
             causes.append(f"trained {', '.join(map(str, short))} of {whose} {full} steps")
-        if (row, action) in absent_training:
-            absent = absent_training[(row, action)]
+        if absent := self.absent_training.get((row, action)):
             causes.append(
                 f"trained without {absent} absent training recording{'s' * (absent != 1)}"
             )
-        if table == "Table 2" and row == "Zero-velocity":
-            causes.append(
-                "the paper's Table 2 zero-velocity row is not the protocol's output: it needs "
-                "no training, and the same code reproduces Table 1's zero-velocity exactly"
-            )
-        elif row != "Zero-velocity":
-            same_way = [
-                f"{ms} ms {zero:+.2f}"
-                for ms, diff, _ in far_ms[(table, row, action)]
-                if (zero := zero_velocity_off.get((action, ms))) is not None
-                and abs(zero) > NOTABLE
-                and (zero > 0) == (diff > 0)
-            ]
-            if same_way:
+        if row == "Zero-velocity":
+            if table == "Table 2":
                 causes.append(
-                    "the paper's own zero-velocity cell is off the same way: " + ", ".join(same_way)
+                    "the paper's Table 2 zero-velocity row is not the protocol's output: it "
+                    "needs no training, and the same code reproduces Table 1's exactly"
                 )
+        elif same_way := [
+            f"{ms} ms {zero:+.2f}"
+            for ms, diff, _ in cells
+            if (zero := self.zero_velocity_off.get((action, ms))) is not None
+            and abs(zero) > NOTABLE
+            and (zero > 0) == (diff > 0)
+        ]:
+            causes.append(
+                "the paper's own zero-velocity cell is off the same way: " + ", ".join(same_way)
+            )
         crossed = [
-            (ms, *swing[(row, action, int(ms))])
-            for ms, _, paper in far_ms[(table, row, action)]
-            if (row, action, int(ms)) in swing
-            and swing[(row, action, int(ms))][0] <= paper <= swing[(row, action, int(ms))][1]
+            (ms, lo, hi, start)
+            for ms, _, paper in cells
+            for lo, hi, start in [self.swing.get((row, action, int(ms)), (1.0, 0.0, 0))]
+            if lo <= paper <= hi
         ]
         if crossed:
             causes.append(
                 f"the paper's cell is inside this run's own swing from step {crossed[0][3]} "
                 "on: " + ", ".join(f"{ms} ms {lo:.2f}–{hi:.2f}" for ms, lo, hi, _ in crossed)
             )
-        reason = "; ".join(causes) if causes else "no cause the runs show"
-        lines.append(f"- {table}, {row}, {action}: {', '.join(cells)} ({reason})")
-    return [*lines, "", *_zero_velocity_agreement(csv_rows, zero_velocity_off)]
+        return causes
+
+
+def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> list[str]:
+    """Every cell further than ``NOTABLE`` from the paper, with what the runs show about
+    it (:class:`Evidence`): fewer steps than the paper's, absent training recordings, the
+    paper's own zero-velocity cell off the same way, the paper's value crossed during
+    training; then Table 2's cells split by the zero-velocity test."""
+    far: dict[tuple[str, str, str], list[tuple[str, float, float]]] = defaultdict(list)
+    for table, row, action, ms, *_, paper, diff in csv_rows[1:]:
+        if diff and abs(float(diff)) > NOTABLE:
+            far[(table, row, action)].append((ms, float(diff), float(paper)))
+    lines = [f"## Cells more than {NOTABLE} from the paper", ""]
+    if not far:
+        return [*lines, "None.", ""]
+    evidence = Evidence.of(runs, csv_rows)
+    for (table, row, action), cells in far.items():
+        reason = "; ".join(evidence.causes(table, row, action, cells)) or "no cause the runs show"
+        shown = ", ".join(f"{ms} ms {diff:+.2f}" for ms, diff, _ in cells)
+        lines.append(f"- {table}, {row}, {action}: {shown} ({reason})")
+    return [*lines, "", *_zero_velocity_agreement(csv_rows, evidence.zero_velocity_off)]
 
 
 def _zero_velocity_agreement(
@@ -237,8 +259,8 @@ def _zero_velocity_agreement(
 
 def _zero_velocity_differences(csv_rows: list[list[str]]) -> dict[tuple[str, str], float]:
     """Our zero-velocity minus the paper's, by (action, ms). Zero-velocity needs no training,
-    so where its printed cell is off, the paper's other cells for that action and horizon
-    were scored on something else than the protocol gives, and are off with it."""
+    so where its printed cell is off, the paper scored that action and horizon otherwise
+    than the protocol does, and its trained cells there may be off with it."""
     return {
         (action, ms): float(diff)
         for _, row, action, ms, *_, diff in csv_rows[1:]
