@@ -306,13 +306,11 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
     csv_rows = [["table", "row", "action", "ms", "ours", "ours_std", "runs", "paper", "diff"]]
     paper_rows = {r for rows, _ in table_layout().values() for r in rows}
     for table, (rows, actions) in table_layout().items():
-        # rows of our own (a study, a researcher's model) in the tables they have numbers for
-        extra = [
-            r
-            for r in our_rows
-            if r not in paper_rows and any((r, a) in cells for a in actions if a != "average")
-        ]
+        # rows of our own (a study, a researcher's model), in the tables they have numbers for
+        own = [r for r in our_rows if r not in paper_rows]
         for action in actions:
+            measured = [a for a in actions if a != "average"] if action == "average" else [action]
+            extra = [r for r in own if any((r, a) in cells for a in measured)]
             lines += [f"## {table} — {action}", ""]
             header = [
                 "row",

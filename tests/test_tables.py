@@ -131,7 +131,7 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     )
     # a row of our own shows in the tables it has numbers for, and only there
     assert "| my study | 0.45 |" in markdown.split("## Table 1 — walking")[1].split("##")[0]
-    assert "my study" not in markdown.split("## Table 2")[1]
+    assert "my study" not in markdown.split("## Table 1 — eating")[1]  # nor Table 2's
     walking = markdown.split("## Table 1 — walking")[1].split("##")[0]
     paper = published()[("Residual sup. (MA)", "walking")]
     line = next(x for x in walking.splitlines() if x.startswith("| Residual sup. (MA) |"))
