@@ -16,6 +16,7 @@ import csv
 import re
 import sys
 from collections import Counter, defaultdict
+from collections.abc import Iterator
 from pathlib import Path
 
 #: The in-training Euler-angle scalars: val/<action>/<ms>ms.
@@ -72,25 +73,30 @@ def read_curves(path: Path) -> dict[str, dict[int, dict[int, float]]]:
 SHOWN_MS = (80, 400, 1000)
 
 
-def row_curves(runs: list[dict]) -> dict[str, dict[int, dict[int, float]]]:
-    """Paper row -> ms -> step -> error averaged over the row's counted actions (a
-    single-action row's runs each count for their own action), for the runs that kept a
-    ``validation.csv``; steps that not every action reached are left out."""
+def counted_curves(runs: list[dict]) -> Iterator[tuple[str, str, dict[int, dict[int, float]]]]:
+    """(row, action, ms -> step -> error) for each run that kept a ``validation.csv``, for
+    the actions its numbers count for (a single-action run: its own action only)."""
     from motionlab.evaluation.results import counts_for, paper_row
 
-    gathered: dict[tuple[str, int, int], list[float]] = defaultdict(list)
-    actions: Counter[str] = Counter()
     for results in runs:
-        path = Path(results["_file"]).with_name(FILE)
-        if not path.is_file():
+        path = Path(results["_file"]).with_name(FILE) if "_file" in results else None
+        if path is None or not path.is_file():
             continue
-        row = paper_row(results)
         for action, by_ms in read_curves(path).items():
             if counts_for(results, action):
-                actions[row] += 1
-                for ms in SHOWN_MS:
-                    for step, error in by_ms.get(ms, {}).items():
-                        gathered[(row, ms, step)].append(error)
+                yield paper_row(results), action, by_ms
+
+
+def row_curves(runs: list[dict]) -> dict[str, dict[int, dict[int, float]]]:
+    """Paper row -> ms -> step -> error averaged over the row's counted actions, for the
+    runs that kept a ``validation.csv``; steps that not every action reached are left out."""
+    gathered: dict[tuple[str, int, int], list[float]] = defaultdict(list)
+    actions: Counter[str] = Counter()
+    for row, _, by_ms in counted_curves(runs):
+        actions[row] += 1
+        for ms in SHOWN_MS:
+            for step, error in by_ms.get(ms, {}).items():
+                gathered[(row, ms, step)].append(error)
     curves: dict[str, dict[int, dict[int, float]]] = {}
     for (row, ms, step), errors in sorted(gathered.items()):
         if len(errors) == actions[row]:
@@ -102,23 +108,13 @@ def late_swing(runs: list[dict]) -> dict[tuple[str, str, int], tuple[float, floa
     """(row, action, ms) -> the lowest and highest in-training error over the second half
     of training, and the step that half starts at. A final checkpoint's distance from a
     published cell means little when the run's own checkpoints swing across that cell."""
-    from motionlab.evaluation.results import counts_for, paper_row
-
     errors: dict[tuple[str, str, int], list[float]] = defaultdict(list)
     starts: dict[tuple[str, str, int], int] = {}
-    for results in runs:
-        path = Path(results["_file"]).with_name(FILE) if "_file" in results else None
-        if path is None or not path.is_file():
-            continue
-        row = paper_row(results)
-        for action, by_ms in read_curves(path).items():
-            if not counts_for(results, action):
-                continue
-            for ms, by_step in by_ms.items():
-                half = max(by_step) // 2
-                late = [error for step, error in by_step.items() if step >= half]
-                errors[(row, action, ms)] += late
-                starts[(row, action, ms)] = min(starts.get((row, action, ms), half), half)
+    for row, action, by_ms in counted_curves(runs):
+        for ms, by_step in by_ms.items():
+            half = max(by_step) // 2
+            errors[(row, action, ms)] += [e for step, e in by_step.items() if step >= half]
+            starts[(row, action, ms)] = min(starts.get((row, action, ms), half), half)
     return {key: (min(e), max(e), starts[key]) for key, e in errors.items() if e}
 
 

@@ -163,10 +163,11 @@ class Evidence:
             absent = [
                 r for r in results.get("missing_recordings", []) if f"S{TEST_SUBJECT}/" not in r
             ]
-            for action in [*results["actions"], "average"]:
-                if absent and (action == "average" or counts_for(results, action)):
-                    key = (row, action)
-                    absent_training[key] = max(absent_training.get(key, 0), len(absent))
+            if not absent:
+                continue
+            for action in [a for a in results["actions"] if counts_for(results, a)] + ["average"]:
+                key = (row, action)
+                absent_training[key] = max(absent_training.get(key, 0), len(absent))
         return cls(steps, absent_training, _zero_velocity_differences(csv_rows), late_swing(runs))
 
     def causes(
@@ -199,12 +200,11 @@ class Evidence:
             causes.append(
                 "the paper's own zero-velocity cell is off the same way: " + ", ".join(same_way)
             )
-        crossed = [
-            (ms, lo, hi, start)
-            for ms, _, paper in cells
-            for lo, hi, start in [self.swing.get((row, action, int(ms)), (1.0, 0.0, 0))]
-            if lo <= paper <= hi
-        ]
+        crossed = []
+        for ms, _, paper in cells:
+            swing = self.swing.get((row, action, int(ms)))
+            if swing is not None and swing[0] <= paper <= swing[1]:
+                crossed.append((ms, *swing))
         if crossed:
             causes.append(
                 f"the paper's cell is inside this run's own swing from step {crossed[0][3]} "

@@ -60,7 +60,12 @@ TRAIN_RULES: list[Rule] = [
     ("data.horizon_ms", _horizon, HORIZON),
     (
         "data.train_subjects",
-        lambda v: bool(v) and all(s in TRAIN_SUBJECTS for s in v) and len(set(v)) == len(v),
+        lambda v: (
+            OmegaConf.is_list(v)
+            and bool(v)
+            and all(s in TRAIN_SUBJECTS for s in v)
+            and len(set(v)) == len(v)
+        ),
         "a list of distinct training subjects from " + ", ".join(map(str, TRAIN_SUBJECTS)),
     ),
 ]

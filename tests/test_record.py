@@ -19,15 +19,6 @@ def recorded() -> list[Path]:
 
 
 @pytest.mark.skipif(not recorded(), reason="no committed record in results/")
-def test_results_md_is_the_report_of_the_record(tmp_path: Path) -> None:
-    markdown = tmp_path / "RESULTS.md"
-    write_report(RECORD, out=tmp_path / "results", markdown_path=markdown)
-    assert markdown.read_text() == (REPO / "RESULTS.md").read_text(), (
-        "RESULTS.md is stale: python -m motionlab.report results --markdown RESULTS.md"
-    )
-
-
-@pytest.mark.skipif(not recorded(), reason="no committed record in results/")
 def test_every_recorded_run_says_how_it_was_made() -> None:
     for file in recorded():
         results = json.loads(file.read_text())
@@ -44,13 +35,20 @@ def test_every_recorded_run_says_how_it_was_made() -> None:
 PRIOR_WALKING = REPO / "benchmarks" / "prior_walking"
 
 
-@pytest.mark.skipif(
-    not list(PRIOR_WALKING.rglob("results.json")), reason="no prior-work walking runs"
+@pytest.mark.parametrize(
+    ("folder", "markdown"),
+    [(RECORD, REPO / "RESULTS.md"), (PRIOR_WALKING, PRIOR_WALKING / "REPORT.md")],
+    ids=["RESULTS.md", "prior_walking"],
 )
-def test_the_prior_work_walking_report_is_the_report_of_its_runs(tmp_path: Path) -> None:
-    markdown = tmp_path / "prior" / "REPORT.md"
-    write_report(PRIOR_WALKING, out=tmp_path / "prior", markdown_path=markdown)
-    assert markdown.read_text() == (PRIOR_WALKING / "REPORT.md").read_text(), (
-        "REPORT.md is stale: python -m motionlab.report benchmarks/prior_walking "
-        "--markdown benchmarks/prior_walking/REPORT.md"
+def test_the_committed_report_is_the_report_of_its_runs(
+    tmp_path: Path, folder: Path, markdown: Path
+) -> None:
+    if not list(folder.rglob("results.json")):
+        pytest.skip(f"no committed runs in {folder.relative_to(REPO)}")
+    # the same layout under tmp_path, so the report's relative figure links come out alike
+    made = tmp_path / markdown.relative_to(REPO)
+    write_report(folder, out=tmp_path / folder.relative_to(REPO), markdown_path=made)
+    assert made.read_text() == markdown.read_text(), (
+        f"{markdown.relative_to(REPO)} is stale: python -m motionlab.report "
+        f"{folder.relative_to(REPO)} --markdown {markdown.relative_to(REPO)}"
     )

@@ -183,6 +183,7 @@ def test_a_wrong_space_or_constructor_is_a_config_error() -> None:
         ("motionlab.train", "trainer.max_steps=abc", "trainer.max_steps"),
         ("motionlab.train", "eval_horizon_ms=30", "eval_horizon_ms"),
         ("motionlab.train", "data.train_subjects=[1,5]", "data.train_subjects"),
+        ("motionlab.train", "data.train_subjects=7", "data.train_subjects"),
         ("motionlab.train", "model._target_=nowhere.Model", "model._target_"),
         ("motionlab.train", "ckpt_path=CORRUPT", "ckpt_path"),
         ("motionlab.evaluate", "ckpt=CORRUPT", "ckpt"),
