@@ -20,10 +20,10 @@ import time
 import torch
 
 from motionlab.data.synthetic import STILL_COLUMNS
-from motionlab.models.erd import ERD
-from motionlab.models.lstm3lr import LSTM3LR
-from motionlab.models.srnn import SRNN
-from motionlab.optim import VelocitySGD
+from motionlab.models.prior_work.erd import ERD
+from motionlab.models.prior_work.lstm3lr import LSTM3LR
+from motionlab.models.prior_work.srnn import SRNN
+from motionlab.training.optim import VelocitySGD
 
 ITERATIONS = 15_000
 #: the release's standardised columns (all but the constant ones): 54

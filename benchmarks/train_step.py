@@ -152,7 +152,7 @@ def time_lightning(width: int, hidden: int, batch: int, steps: int, precision: s
     import lightning as L
     from torch.utils.data import DataLoader, IterableDataset
 
-    from motionlab.lit import MotionForecaster
+    from motionlab.training.module import MotionForecaster
 
     class Windows(IterableDataset):
         def __iter__(self):

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from motionlab.evaluation.intervals import Bootstrap, average_interval, paired_difference
-from motionlab.protocol_report import per_window_views
+from motionlab.reporting.protocols import per_window_views
 
 
 def load(path: Path) -> dict[str, Any]:

@@ -26,23 +26,18 @@ import lightning as L
 from hydra.utils import instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
-from motionlab.checkpoint_io import AtomicCheckpointIO
-from motionlab.config import (
-    actions_of,
-    data_arguments,
-    eval_arguments,
-    friendly_errors,
-    window_arguments,
-)
-from motionlab.curves import write_curves
-from motionlab.datamodule import MotionDataModule
+from motionlab.config.build import actions_of, data_arguments, eval_arguments, window_arguments
+from motionlab.config.checks import TRAIN_RULES, check
+from motionlab.config.friendly import friendly_errors
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import evaluate_model
-from motionlab.jobs import job_name
-from motionlab.lit import MotionForecaster
 from motionlab.models.contract import is_trainable
-from motionlab.provenance import git_commit, provenance
-from motionlab.validate import TRAIN_RULES, check, check_checkpoint
+from motionlab.training.checkpoints import AtomicCheckpointIO, check_checkpoint
+from motionlab.training.curves import write_curves
+from motionlab.training.datamodule import MotionDataModule
+from motionlab.training.jobs import job_name
+from motionlab.training.module import MotionForecaster
+from motionlab.training.provenance import git_commit, provenance
 
 
 def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:

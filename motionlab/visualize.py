@@ -13,56 +13,15 @@ from __future__ import annotations
 from pathlib import Path
 
 import hydra
-import torch
 from omegaconf import DictConfig
 
-from motionlab.config import eval_arguments, friendly_errors
-from motionlab.data.dataset import MotionData
-from motionlab.data.h36m import FRAME_MS
-from motionlab.data.windows import ALL_STRIDE, SOURCE_FRAMES
-from motionlab.errors import ConfigError
-from motionlab.evaluate import load_forecaster
-from motionlab.evaluation.kinematics import euler_positions
-from motionlab.evaluation.protocol import to_euler
-from motionlab.evaluation.runner import euler_forecaster
-from motionlab.models.contract import device_of, model_name
-from motionlab.plots import save_animation, save_strip
-from motionlab.validate import EVALUATE_RULES, check
-
-
-@torch.no_grad()
-def forecast_positions(
-    model,
-    data: MotionData,
-    action: str,
-    window: int,
-    horizon_ms: int,
-    protocol: str = "srnn8",
-    stride: int = ALL_STRIDE,
-):
-    """(observed, ground truth, predicted) joint positions in mm of one test window of
-    ``protocol``."""
-    if action not in data.evaluable_actions:
-        raise ConfigError(
-            f"action={action}: no test recordings for it here; "
-            f"choose one of {', '.join(data.evaluable_actions)}"
-        )
-    frames = horizon_ms // FRAME_MS
-    count = len(data.test_window_starts(action, frames, protocol, stride))
-    if not 0 <= window < count:
-        raise ConfigError(f"window={window}: {protocol} has windows 0..{count - 1} of {action}")
-    windows = torch.from_numpy(data.test_windows(action, frames, protocol, stride))
-    windows = windows[window : window + 1].to(device_of(model))
-    window = 0
-    observed = windows[:, :SOURCE_FRAMES]
-    predicted = euler_forecaster(model.eval(), data.normalization)(observed, frames)
-    truth = to_euler(windows, data.normalization)
-    positions = euler_positions(truth[window]).cpu()
-    return (
-        positions[:SOURCE_FRAMES],
-        positions[SOURCE_FRAMES:],
-        euler_positions(predicted[window]).cpu(),
-    )
+from motionlab.config.build import eval_arguments
+from motionlab.config.checks import EVALUATE_RULES, check
+from motionlab.config.friendly import friendly_errors
+from motionlab.config.targets import load_forecaster
+from motionlab.drawing.poses import save_animation, save_strip
+from motionlab.evaluation.forecast import forecast_positions
+from motionlab.models.contract import model_name
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="visualize")

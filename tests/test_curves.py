@@ -8,8 +8,9 @@ from pathlib import Path
 
 from torch.utils.tensorboard import SummaryWriter
 
-from motionlab.curves import read_curves, write_curves
-from motionlab.report import write_report
+from motionlab.reporting.curves import read_curves
+from motionlab.reporting.paper import write_report
+from motionlab.training.curves import write_curves
 
 
 def log_validation(run_dir: Path, values: dict[str, dict[int, list[float]]]) -> None:

@@ -11,9 +11,9 @@ import torch
 from PIL import Image
 
 from motionlab.data.skeleton import MOVING_JOINTS, OFFSETS, PARENTS
+from motionlab.drawing.poses import save_animation, save_strip
 from motionlab.evaluation.angles import euler_to_rotmat, expmap_to_rotmat, poses_to_euler
 from motionlab.evaluation.kinematics import euler_positions, expmap_positions, position_error
-from motionlab.plots import save_animation, save_strip
 
 
 def rest_positions() -> np.ndarray:

@@ -9,7 +9,7 @@ import torch
 from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
 
-from motionlab.optim import VelocitySGD
+from motionlab.training.optim import VelocitySGD
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 

@@ -14,7 +14,7 @@ import torch
 from motionlab.data import load_motion_data
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
-from motionlab.evaluation.runner import euler_forecaster
+from motionlab.evaluation.forecast import euler_forecaster
 from motionlab.predict import Predictor
 from motionlab.train import train
 

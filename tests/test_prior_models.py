@@ -9,10 +9,10 @@ import pytest
 import torch
 
 from motionlab.data.synthetic import STILL_COLUMNS
-from motionlab.models.erd import ERD
-from motionlab.models.lstm import PeepholeLSTMCell
-from motionlab.models.lstm3lr import LSTM3LR
-from motionlab.models.srnn import NODE_TYPE, SRNN, edge_inputs
+from motionlab.models.prior_work.erd import ERD
+from motionlab.models.prior_work.lstm import PeepholeLSTMCell
+from motionlab.models.prior_work.lstm3lr import LSTM3LR
+from motionlab.models.prior_work.srnn import NODE_TYPE, SRNN, edge_inputs
 
 #: The standardised columns of the release (and of the synthetic data): every raw
 #: column but the constant ones.
@@ -115,7 +115,7 @@ def test_they_forecast_by_feeding_back_their_predictions(model) -> None:
 
 
 def test_the_noise_schedule_of_the_authors() -> None:
-    from motionlab.callbacks import noise_at
+    from motionlab.training.callbacks import noise_at
 
     expected = {0: 1e-5, 249: 1e-5, 250: 0.01, 499: 0.01, 500: 0.05, 1000: 0.1, 1300: 0.2}
     expected |= {1999: 0.2, 2000: 0.3, 2500: 0.5, 3299: 0.5, 3300: 0.7, 15000: 0.7}
@@ -127,7 +127,7 @@ def test_the_noise_changes_between_epochs_and_is_drawn_from_the_step() -> None:
     step of an epoch; the same (seed, step) draws the same noise."""
     from types import SimpleNamespace
 
-    from motionlab.callbacks import InputNoiseSchedule
+    from motionlab.training.callbacks import InputNoiseSchedule
 
     model = LSTM3LR(6, 4)
     module = SimpleNamespace(model=model, log=lambda *args, **kwargs: None)
@@ -370,7 +370,7 @@ def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) ->
 def test_bf16_training_defers_the_gate_weights_and_stays_as_close_to_fp32(build, monkeypatch):
     """On a CPU under bf16 autocast the gate products of a sequence run through deferred
     weights; the gradients are as close to fp32's as those of the plain bf16 products."""
-    from motionlab.models import lstm as lstm_module
+    from motionlab.models.prior_work import lstm as lstm_module
     from motionlab.models.fused import deferred
 
     torch.manual_seed(0)

@@ -15,7 +15,7 @@ from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.results import write_results
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.models import RunningAverage
-from motionlab.report import write_report
+from motionlab.reporting.paper import write_report
 
 PROTOCOLS = ("srnn8", "random256", "all")
 

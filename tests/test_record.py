@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from motionlab.report import write_report
+from motionlab.reporting.paper import write_report
 
 REPO = Path(__file__).resolve().parents[1]
 RECORD = REPO / "results"

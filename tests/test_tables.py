@@ -11,7 +11,7 @@ from hydra import compose, initialize_config_dir
 
 from hydra_plugins.motionlab_table_sweeper.table_sweeper import table_jobs
 from motionlab.reference import PAPER_MS, published, table_layout
-from motionlab.report import build_report, differences_section, write_report
+from motionlab.reporting.paper import build_report, differences_section, write_report
 from motionlab.train import train
 
 CONF = Path(__file__).resolve().parents[1] / "conf"

@@ -195,7 +195,7 @@ def test_gradients_are_clipped_and_the_norm_before_clipping_is_logged() -> None:
     import lightning as L
     from torch.utils.data import DataLoader
 
-    from motionlab.lit import MotionForecaster
+    from motionlab.training.module import MotionForecaster
 
     # lr large enough that the update (lr x clip) is far above the rounding of the weights
     width, lr, clip = 6, 10.0, 1e-3

@@ -16,4 +16,4 @@ trainer:
   gradient_clip_val: 25.0
 callbacks:
   noise:
-    _target_: motionlab.callbacks.InputNoiseSchedule
+    _target_: motionlab.training.callbacks.InputNoiseSchedule

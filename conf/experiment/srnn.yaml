@@ -17,4 +17,4 @@ trainer:
   gradient_clip_val: null
 callbacks:
   noise:
-    _target_: motionlab.callbacks.InputNoiseSchedule
+    _target_: motionlab.training.callbacks.InputNoiseSchedule

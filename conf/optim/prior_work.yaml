@@ -3,7 +3,7 @@
 # gradient-norm clip was 25: add trainer.gradient_clip_val=25.
 lr: 0.001
 optimizer:
-  _target_: motionlab.optim.VelocitySGD
+  _target_: motionlab.training.optim.VelocitySGD
   _partial_: true
   lr: ${..lr}
   momentum: 0.99

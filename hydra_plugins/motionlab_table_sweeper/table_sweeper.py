@@ -16,7 +16,7 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.override_parser.types import Override
 from hydra.errors import HydraException
 
-from motionlab.jobs import job_name, safe_part
+from motionlab.training.jobs import job_name, safe_part
 
 log = logging.getLogger(__name__)
 
@@ -50,7 +50,7 @@ def table_jobs(
 ) -> list[list[str]]:
     """The override list of every job of the table, rows in the order given; each job's
     folder is named after its cell (``residual_sa/walking/seed0``), see
-    :func:`motionlab.jobs.job_name`."""
+    :func:`motionlab.training.jobs.job_name`."""
     if seeds < 1:
         raise HydraException(f"hydra.sweeper.seeds must be at least 1, got {seeds}")
     jobs = []

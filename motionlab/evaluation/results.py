@@ -10,6 +10,9 @@ from typing import Any
 from motionlab.evaluation.protocol import METRICS
 
 #: Paper rows of runs made without an experiment preset (e.g. ``motionlab.evaluate``).
+#: Beside results.json, a training run's in-training evaluation (step, action, ms, error).
+VALIDATION_FILE = "validation.csv"
+
 ROW_OF_MODEL = {
     "zero_velocity": "Zero-velocity",
     "running_average_2": "Running avg. 2",

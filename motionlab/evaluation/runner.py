@@ -11,8 +11,8 @@ from torch import nn
 
 from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import FPS, FRAME_MS, TEST_SUBJECT
-from motionlab.data.normalization import Normalization
 from motionlab.data.windows import ALL_STRIDE, SOURCE_FRAMES, SRNN_SEED
+from motionlab.evaluation.forecast import euler_forecaster
 from motionlab.evaluation.intervals import Bootstrap, average_interval, mean_interval
 from motionlab.evaluation.protocol import (
     METRICS,
@@ -24,25 +24,7 @@ from motionlab.evaluation.protocol import (
     pick_ms,
     window_errors,
 )
-from motionlab.models.contract import device_of, model_name, space_of
-from motionlab.spaces import euler_poses, to_model_space
-
-
-def euler_forecaster(model: nn.Module, normalization: Normalization) -> EulerForecast:
-    """Wrap a model so that it maps standardised observed frames to Euler poses, converting
-    to and from the space the model declares (:mod:`motionlab.models.contract`)."""
-    space = space_of(model)
-    # models with weights get inputs in their dtype; parameter-free baselines keep the
-    # conversion's float64, as the official baseline code computed
-    weight = next(iter(model.parameters()), None)
-
-    def forecast(observed: torch.Tensor, frames: int) -> torch.Tensor:
-        inputs = to_model_space(observed, space, normalization)
-        if weight is not None:
-            inputs = inputs.to(weight.dtype)
-        return euler_poses(model(inputs, frames), space, normalization)
-
-    return forecast
+from motionlab.models.contract import device_of, model_name
 
 
 def protocol_description(

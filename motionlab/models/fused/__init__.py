@@ -27,7 +27,7 @@ from torch.autograd import Function
 
 from motionlab.models.fused.deferred import DeferredWeight, deferred_linear
 from motionlab.models.fused.step import tf_gru_sequence, tf_gru_step
-from motionlab.models.gru import TFGRUCell
+from motionlab.models.gru_cell import TFGRUCell
 
 
 class CellProducts:
@@ -43,7 +43,7 @@ class CellProducts:
 
 
 class FusedUnroll:
-    """One forward pass over a stack of :class:`~motionlab.models.gru.TFGRUCell`."""
+    """One forward pass over a stack of :class:`~motionlab.models.gru_cell.TFGRUCell`."""
 
     def __init__(self, cells: nn.ModuleList, steps: int) -> None:
         self.products = [CellProducts(cell, steps) for cell in cells]

@@ -5,8 +5,9 @@ authors' code builds it for Human3.6M (Table 1's "ERD" row):
     -> LSTM 1000 -> LSTM 1000 reading [LSTM 1 output; encoder output] (1500)
     -> [both LSTMs' outputs] (2000) -> FC 500, ReLU -> FC 100, ReLU -> FC 54 (linear)
 
-LSTMs with peepholes (:mod:`motionlab.models.lstm`); all weights uniform in ±0.05,
-biases 0. It predicts the next frame from each frame (:mod:`motionlab.models.next_frame`).
+LSTMs with peepholes (:mod:`motionlab.models.prior_work.lstm`); all weights uniform in ±0.05,
+biases 0. It predicts the next frame from each frame
+(:mod:`motionlab.models.prior_work.next_frame`).
 
 Its authors' training regime is ``experiment=erd`` (150-frame next-frame windows of both
 25 fps phases, scheduled input noise, momentum 0.99 in their form, truncated
@@ -19,8 +20,8 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from motionlab.models.lstm import PeepholeLSTMCell, uniform_linear
-from motionlab.models.next_frame import NextFrameForecaster
+from motionlab.models.prior_work.lstm import PeepholeLSTMCell, uniform_linear
+from motionlab.models.prior_work.next_frame import NextFrameForecaster
 
 
 class ERD(NextFrameForecaster):

@@ -1,8 +1,8 @@
-"""Figures: error-versus-time curves (the paper's Figure 3)."""
+"""Skeletons drawn from joint positions: a strip of poses and an animation (training logs
+the strip to TensorBoard; visualize and predict write both as files)."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -11,64 +11,7 @@ matplotlib.use("Agg")  # files only; no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 
 from motionlab.data.h36m import FRAME_MS  # noqa: E402
-
-
-def plot_error_curves(
-    curves: Mapping[str, Mapping[str, Sequence[float]]],
-    actions: Sequence[str],
-    path: str | Path,
-    title: str = "Mean Euler-angle error",
-) -> Path:
-    """One panel per action, one line per row: ``curves[row][action]`` is per-frame error.
-
-    Frame k of a forecast lies (k + 1) x 40 ms after the last observed frame.
-    """
-    figure, axes = plt.subplots(
-        1, len(actions), figsize=(4 * len(actions), 3.4), sharey=True, squeeze=False
-    )
-    palette = plt.get_cmap("tab20" if len(curves) > 10 else "tab10")
-    colours = {row: palette(i % palette.N) for i, row in enumerate(curves)}  # same in every panel
-    for axis, action in zip(axes[0], actions, strict=True):
-        drawn = 0
-        for row, per_action in curves.items():
-            curve = per_action.get(action)
-            if curve is None:
-                continue
-            ms = [(k + 1) * FRAME_MS for k in range(len(curve))]
-            axis.plot(ms, curve, label=row, linewidth=1.6, color=colours[row])
-            drawn += 1
-        if not drawn:
-            axis.text(
-                0.5,
-                0.5,
-                "not evaluated",
-                ha="center",
-                va="center",
-                transform=axis.transAxes,
-                color="grey",
-            )
-        axis.set_title(action)
-        axis.set_xlabel("milliseconds")
-        axis.grid(alpha=0.3)
-    axes[0][0].set_ylabel("error")
-    handles, labels = axes[0][0].get_legend_handles_labels()
-    for axis in axes[0][1:]:
-        h, lab = axis.get_legend_handles_labels()
-        for handle, label in zip(h, lab, strict=True):
-            if label not in labels:
-                handles.append(handle)
-                labels.append(label)
-    if handles:
-        figure.legend(handles, labels, loc="lower center", ncol=min(len(labels), 5), frameon=False)
-    figure.suptitle(title)
-    figure.tight_layout(rect=(0, 0.12 if handles else 0, 1, 1))
-    path = Path(path)
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
-    return path
-
-
-# --- skeletons -------------------------------------------------------------------------
+from motionlab.data.skeleton import PARENTS  # noqa: E402
 
 GROUND_TRUTH_COLOUR = "#9a9a9a"
 OBSERVED_COLOUR = "#303030"
@@ -76,8 +19,6 @@ PREDICTION_COLOUR = "#1f5fbf"
 
 
 def _bones() -> list[tuple[int, int]]:
-    from motionlab.data.skeleton import PARENTS
-
     return [(joint, parent) for joint, parent in enumerate(PARENTS) if parent >= 0]
 
 
@@ -183,28 +124,3 @@ def save_animation(path: str | Path, observed, truth, predicted, title: str = ""
     animation.save(path, writer=PillowWriter(fps=25))
     plt.close(figure)
     return path
-
-
-def plot_training_curves(curves: dict[str, dict[int, dict[int, float]]], path: str | Path) -> Path:
-    """One panel per row: its error at each horizon against the training step."""
-    rows = list(curves)
-    columns = min(len(rows), 4)
-    lines = -(-len(rows) // columns)
-    figure, axes = plt.subplots(
-        lines, columns, figsize=(3.2 * columns, 2.6 * lines), squeeze=False, sharey=True
-    )
-    for axis, row in zip(axes.flat, rows, strict=False):
-        for ms, by_step in sorted(curves[row].items()):
-            steps = sorted(by_step)
-            axis.plot(steps, [by_step[s] for s in steps], marker=".", label=f"{ms} ms")
-        axis.set_title(row, fontsize=9)
-        axis.set_xlabel("step")
-        axis.grid(alpha=0.3)
-    for axis in list(axes.flat)[len(rows) :]:
-        axis.set_visible(False)
-    axes[0][0].set_ylabel("Euler error")
-    axes[0][0].legend(fontsize=7)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return Path(path)

@@ -4,8 +4,8 @@ authors' code builds it for Human3.6M (Table 1's "LSTM-3LR" row):
     frame (54) -> LSTM 1000 -> LSTM 1000 -> LSTM 1000, the second and third reading
     [previous layer's output; the frame] (1054) -> [the three outputs] (3000) -> FC 54
 
-LSTMs with peepholes (:mod:`motionlab.models.lstm`); weights uniform in ±0.05, biases 0.
-It predicts the next frame from each frame (:mod:`motionlab.models.next_frame`).
+LSTMs with peepholes (:mod:`motionlab.models.prior_work.lstm`); weights uniform in ±0.05, biases 0.
+It predicts the next frame from each frame (:mod:`motionlab.models.prior_work.next_frame`).
 
 Its authors' training regime is ``experiment=lstm3lr`` (150-frame next-frame windows of both
 25 fps phases, scheduled input noise, momentum 0.99 in their form, truncated
@@ -18,8 +18,8 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from motionlab.models.lstm import PeepholeLSTMCell, uniform_linear
-from motionlab.models.next_frame import NextFrameForecaster
+from motionlab.models.prior_work.lstm import PeepholeLSTMCell, uniform_linear
+from motionlab.models.prior_work.next_frame import NextFrameForecaster
 
 
 class LSTM3LR(NextFrameForecaster):

@@ -10,12 +10,12 @@ from hydra.utils import instantiate
 
 from motionlab.data.normalization import Normalization
 from motionlab.data.windows import SOURCE_FRAMES
+from motionlab.drawing.poses import skeleton_strip
+from motionlab.evaluation.forecast import euler_forecaster
 from motionlab.evaluation.kinematics import euler_positions
 from motionlab.evaluation.protocol import REPORT_MS, evaluate_windows, pick_ms, to_euler
-from motionlab.evaluation.runner import euler_forecaster
+from motionlab.evaluation.spaces import to_model_space
 from motionlab.models.contract import build_forecaster, model_loss, space_of
-from motionlab.plots import skeleton_strip
-from motionlab.spaces import to_model_space
 
 
 class MotionForecaster(L.LightningModule):

@@ -21,7 +21,7 @@ node that has it (the torso-arm edge of the torso and of both arms); each (node,
 keeps its own LSTM state. (The order of the node RNN's inputs differs from the authors'
 concatenation, which only permutes its weights.)
 
-Training is the shared next-frame regime (:mod:`motionlab.models.next_frame`) with the
+Training is the shared next-frame regime (:mod:`motionlab.models.prior_work.next_frame`) with the
 authors' split of the objective: each node type has its own loss (its nodes' squared
 error summed over frames and columns, averaged over the batch and the type's nodes) whose
 gradient is clipped to norm ``type_grad_clip`` on its own, and the three clipped
@@ -40,8 +40,8 @@ import torch
 from torch import nn
 
 from motionlab.errors import ConfigError
-from motionlab.models.lstm import PeepholeLSTMCell, uniform_linear
-from motionlab.models.next_frame import NextFrameForecaster, squared_error
+from motionlab.models.prior_work.lstm import PeepholeLSTMCell, uniform_linear
+from motionlab.models.prior_work.next_frame import NextFrameForecaster, squared_error
 
 #: Each node's raw exp-map columns (of the release's 99).
 BODY_PARTS: dict[str, tuple[int, ...]] = {

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from numbers import Real
-from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
@@ -95,20 +94,3 @@ def check(cfg: DictConfig, rules: Iterable[Rule]) -> None:
         value = OmegaConf.select(cfg, key)
         if not allowed(value):
             raise ConfigError(f"{key}={value!r} is not allowed: it must be {description}")
-
-
-def check_checkpoint(key: str, path: str) -> None:
-    """A checkpoint to resume from must exist and be one that motionlab.train wrote."""
-    import torch
-
-    if not Path(path).is_file():
-        raise ConfigError(f"{key}={path}: no such checkpoint file")
-    try:
-        state = torch.load(path, map_location="cpu", weights_only=False, mmap=True)
-    except Exception as error:  # truncated, not a zip, not a torch file...
-        raise ConfigError(
-            f"{key}={path}: not a readable checkpoint ({type(error).__name__}); point "
-            f"{key}= at a .ckpt that motionlab.train wrote"
-        ) from None
-    if not isinstance(state, dict) or not {"state_dict", "hyper_parameters"} <= state.keys():
-        raise ConfigError(f"{key}={path}: a torch file, but not a motionlab training checkpoint")

@@ -21,7 +21,7 @@ cast once, and each weight's gradient one product over all steps instead of a fu
 bf16 outer product per step, cast to fp32 and added, which was most of a bf16 iteration
 (``benchmarks/prior_models.py``). In fp32, and on a GPU, the plain products are as fast.
 
-``frozen`` (set by truncated back-propagation, :mod:`motionlab.models.next_frame`) runs a
+``frozen`` (set by truncated back-propagation, :mod:`motionlab.models.prior_work.next_frame`) runs a
 step without gradient: its output is a constant to the layers above, as the steps before
 the truncation window were in the authors' Theano code.
 """

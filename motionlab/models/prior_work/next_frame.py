@@ -5,7 +5,7 @@ following frame, then continue on their own predictions.
 A subclass gives ``initial_state`` and ``step``; ``forward`` is the contract's forecast.
 Training (``training_loss``) is the authors': every frame of a window predicts the next,
 with Gaussian noise on a random half of the input frames (the schedule of its standard
-deviation is set from outside, :class:`motionlab.callbacks.InputNoiseSchedule`), the loss
+deviation is set from outside, :class:`motionlab.training.callbacks.InputNoiseSchedule`), the loss
 summed over frames and columns and averaged over the batch.
 
 Truncated back-propagation follows Theano's ``truncate_gradient``, which the authors'
@@ -25,7 +25,7 @@ from typing import Any
 import torch
 
 from motionlab.models.contract import Forecaster
-from motionlab.models.lstm import PeepholeLSTMCell, over_sequence
+from motionlab.models.prior_work.lstm import PeepholeLSTMCell, over_sequence
 
 
 class NextFrameForecaster(Forecaster):
@@ -106,7 +106,7 @@ class NextFrameForecaster(Forecaster):
 
     def deferrable_cells(self) -> list[PeepholeLSTMCell]:
         """The cells whose weight gradients may be deferred over a sequence
-        (:func:`motionlab.models.lstm.over_sequence`): those run once per step at one
+        (:func:`motionlab.models.prior_work.lstm.over_sequence`): those run once per step at one
         batch size."""
         return self.lstm_cells()
 

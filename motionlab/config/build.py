@@ -2,21 +2,16 @@
 
 from __future__ import annotations
 
-import shutil
-import sys
-from collections.abc import Callable
-from functools import wraps
 from pathlib import Path
 from typing import Any
 
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig
 
-from motionlab.data import DataError, MotionData, load_motion_data
+from motionlab.data import MotionData, load_motion_data
 from motionlab.data.cache import default_cache_dir
 from motionlab.data.h36m import TRAIN_SUBJECTS
 from motionlab.data.synthetic import ensure_synthetic_release
-from motionlab.errors import ConfigError
 from motionlab.evaluation.intervals import Bootstrap
 
 #: Bump when the generator changes, so cached synthetic releases are regenerated.
@@ -78,36 +73,3 @@ def eval_arguments(cfg: DictConfig) -> dict[str, Any]:
             level=float(cfg.bootstrap.level),
         ),
     }
-
-
-def friendly_errors(task: Callable[..., Any]) -> Callable[..., Any]:
-    """Turn problems with the user's input into one clear line and exit status 2, and
-    take back the run folder Hydra made for the run if nothing but its own logs is in it."""
-
-    @wraps(task)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return task(*args, **kwargs)
-        except (DataError, ConfigError) as err:
-            print(f"error: {err}", file=sys.stderr)
-            _remove_empty_run_folder()
-            raise SystemExit(2) from None
-
-    return wrapper
-
-
-def _remove_empty_run_folder() -> None:
-    try:
-        from hydra.core.hydra_config import HydraConfig
-
-        folder = Path(HydraConfig.get().runtime.output_dir)
-    except (ImportError, ValueError):
-        return
-    if not folder.is_dir() or folder == Path.cwd() or folder in Path.cwd().parents:
-        return
-    if all(p.name == ".hydra" or p.suffix == ".log" for p in folder.iterdir()):
-        shutil.rmtree(folder, ignore_errors=True)
-        for parent in list(folder.parents)[:3]:  # e.g. the date folder, if now empty
-            if parent == Path.cwd() or not parent.is_dir() or any(parent.iterdir()):
-                break
-            parent.rmdir()

@@ -1,0 +1,59 @@
+"""What the evaluating commands score: a model built from its config, or a checkpoint's,
+with the data to score it on."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from hydra.utils import to_absolute_path
+from omegaconf import DictConfig, OmegaConf
+from torch import nn
+
+from motionlab.config.build import data_from_config
+from motionlab.data import MotionData
+from motionlab.models.contract import build_forecaster, model_name
+from motionlab.training.checkpoints import load_checkpoint
+
+
+@dataclass
+class EvaluationTarget:
+    """A model to evaluate, the data to evaluate it on, and what the report groups it by."""
+
+    model: nn.Module
+    data: MotionData
+    name: str | None = None
+    row: str | None = None  # the paper row a checkpoint was trained for
+    trained_on: str = "all"  # "all" or the one action a single-action model knows
+
+
+def load_forecaster(cfg: DictConfig) -> EvaluationTarget:
+    """The model (``ckpt=...`` or ``model=...``) and the data to evaluate it on.
+
+    A checkpoint brings its own model, statistics, actions and one-hot setting, so only
+    the test subject's recordings are read.
+    """
+    if not cfg.ckpt:
+        data = data_from_config(cfg.data)
+        model, _ = build_forecaster(
+            OmegaConf.to_container(cfg.model, resolve=True),
+            data.width,
+            raw_columns=data.normalization.dims_to_use,
+        )
+        return EvaluationTarget(model.to(cfg.device), data)
+    module = load_checkpoint(to_absolute_path(str(cfg.ckpt)), cfg.device)
+    actions = list(module.hparams.actions)
+    data = data_from_config(
+        cfg.data,
+        normalization=module.normalization,
+        with_train=False,
+        actions=actions,
+        one_hot=module.hparams.one_hot,
+    )
+    return EvaluationTarget(
+        module.model,
+        data,
+        name=f"{model_name(module.model)} ({Path(str(cfg.ckpt)).name})",
+        row=module.hparams.get("row"),
+        trained_on=actions[0] if len(actions) == 1 else "all",
+    )

@@ -1,0 +1,1 @@
+"""Pictures of poses (skeleton strips and animations) from joint positions."""

@@ -1,0 +1,437 @@
+"""The paper's tables from finished runs: every row and action with our number (mean +-
+std over seeds), the published one and the difference, the evidence that comes with each
+far cell, the in-training curves and the protocol sections, as markdown and CSV.
+
+Several seeds of a row give mean +- std; a row or action that was not run (or could not be
+evaluated) shows as missing, never dropped.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import logging
+import os
+import statistics
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
+from motionlab.evaluation.intervals import Bootstrap
+from motionlab.evaluation.results import counts_for, paper_row
+from motionlab.reference import PAPER_MS, published, table_layout
+from motionlab.reporting.curves import curves_section, late_swing, row_curves
+from motionlab.reporting.figures import plot_error_curves, plot_training_curves
+from motionlab.reporting.protocols import plot_protocol_averages, protocol_sections
+
+log = logging.getLogger(__name__)
+
+FIGURE_ACTIONS = ("walking", "eating", "smoking", "discussion")
+MISSING = "—"
+
+
+@dataclass
+class Cell:
+    """Our values for one (row, action) over seeds: {ms: [value per run]}."""
+
+    values: dict[int, list[float]] = field(default_factory=lambda: defaultdict(list))
+    curves: list[list[float]] = field(default_factory=list)
+
+    def mean(self, ms: int) -> float | None:
+        runs = self.values.get(ms)
+        return statistics.fmean(runs) if runs else None
+
+    def std(self, ms: int) -> float | None:
+        runs = self.values.get(ms)
+        return statistics.stdev(runs) if runs and len(runs) > 1 else None
+
+    def runs(self, ms: int) -> int:
+        return len(self.values.get(ms, []))
+
+
+def find_results(folder: Path) -> list[dict[str, Any]]:
+    """Every readable results.json below ``folder`` (a broken one is skipped, with a warning)."""
+    found = []
+    for file in sorted(folder.rglob("results.json")):
+        try:
+            results = json.loads(file.read_text())
+        except (OSError, json.JSONDecodeError) as err:
+            log.warning("skipping %s: %s", file, err)
+            continue
+        results["_file"] = str(file)
+        results["_job"] = str(file.parent.relative_to(folder)) if file.parent != folder else "."
+        found.append(results)
+    return found
+
+
+def gather(runs: list[dict[str, Any]]) -> dict[tuple[str, str], Cell]:
+    """Group per-action errors by (row, action); a single-action run counts only for its own."""
+    cells: dict[tuple[str, str], Cell] = defaultdict(Cell)
+    for results in runs:
+        row = paper_row(results)
+        for action, values in results["actions"].items():
+            if not counts_for(results, action):
+                continue
+            cell = cells[(row, action)]
+            for ms, value in values.items():
+                cell.values[int(ms)].append(float(value))
+            if action in results.get("per_frame", {}):
+                cell.curves.append(results["per_frame"][action])
+    return cells
+
+
+def average_cell(
+    cells: dict[tuple[str, str], Cell], row: str, actions: tuple[str, ...]
+) -> tuple[Cell, list[str]]:
+    """Our average over the actions we have numbers for, and which actions those are."""
+    have = [a for a in actions if (row, a) in cells]
+    average = Cell()
+    for ms in PAPER_MS:
+        means = [cells[(row, a)].mean(ms) for a in have if cells[(row, a)].mean(ms) is not None]
+        if means:
+            average.values[ms] = [statistics.fmean(means)]
+    return average, have
+
+
+def published_average(
+    paper: dict[tuple[str, str], dict[int, float]], row: str, actions: list[str]
+) -> dict[int, float] | None:
+    """The paper's cells for ``row`` averaged over ``actions``; the printed average when
+    those are all 15 (or when we have none). An average over fewer actions than the
+    paper's is only comparable with the paper's mean over the same actions."""
+    if not actions or len(actions) == len(ACTIONS):
+        return paper.get((row, "average"))
+    if any((row, a) not in paper for a in actions):
+        return None
+    return {ms: statistics.fmean(paper[(row, a)][ms] for a in actions) for ms in PAPER_MS}
+
+
+def _signed(difference: float) -> str:
+    """+0.05 / -0.05; a difference that rounds to zero shows as +0.00, never -0.00."""
+    return f"{round(difference, 2) or 0.0:+.2f}"
+
+
+def _fmt(cell: Cell | None, ms: int) -> str:
+    if cell is None or cell.mean(ms) is None:
+        return MISSING
+    std = cell.std(ms)
+    return f"{cell.mean(ms):.2f}" + (f" ± {std:.2f}" if std is not None else "")
+
+
+def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
+    """The markdown report and the CSV rows (long format)."""
+    cells = gather(runs)
+    return _tables(cells, len(runs))
+
+
+#: Differences from a published cell larger than this are listed with their likely causes.
+NOTABLE = 0.05
+PAPER_STEPS = 100_000
+#: Rows whose models were trained for another length: the prior-work rows, 15,000
+#: iterations in the S-RNN authors' code (``conf/experiment/erd.yaml`` etc.).
+AUTHORS_STEPS = {"ERD": 15_000, "LSTM-3LR": 15_000, "SRNN": 15_000}
+
+
+@dataclass
+class Evidence:
+    """What the runs themselves show about a cell far from the paper."""
+
+    #: row -> the step counts its trained runs stopped at
+    steps: dict[str, set[int]]
+    #: (row, action) -> most training recordings absent from a run that counts there
+    absent_training: dict[tuple[str, str], int]
+    #: (action, ms) -> our zero-velocity minus the paper's
+    zero_velocity_off: dict[tuple[str, str], float]
+    #: (row, action, ms) -> lowest and highest in-training error over the second half
+    swing: dict[tuple[str, str, int], tuple[float, float, int]]
+
+    @classmethod
+    def of(cls, runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> Evidence:
+        steps: dict[str, set[int]] = defaultdict(set)
+        absent_training: dict[tuple[str, str], int] = {}
+        for results in runs:
+            if not results.get("step"):  # a baseline: no training to fall short
+                continue
+            row = paper_row(results)
+            steps[row].add(int(results["step"]))
+            absent = [
+                r for r in results.get("missing_recordings", []) if f"S{TEST_SUBJECT}/" not in r
+            ]
+            if not absent:
+                continue
+            for action in [a for a in results["actions"] if counts_for(results, a)] + ["average"]:
+                key = (row, action)
+                absent_training[key] = max(absent_training.get(key, 0), len(absent))
+        return cls(steps, absent_training, _zero_velocity_differences(csv_rows), late_swing(runs))
+
+    def causes(
+        self, table: str, row: str, action: str, cells: list[tuple[str, float, float]]
+    ) -> list[str]:
+        """The causes for one (table, row, action)'s far cells, each ``(ms, diff, paper)``."""
+        causes = []
+        full = AUTHORS_STEPS.get(row, PAPER_STEPS)
+        short = sorted(s for s in self.steps.get(row, ()) if s < full)
+        if short:
+            whose = "its authors'" if row in AUTHORS_STEPS else "the paper's"
+            causes.append(f"trained {', '.join(map(str, short))} of {whose} {full} steps")
+        if absent := self.absent_training.get((row, action)):
+            causes.append(
+                f"trained without {absent} absent training recording{'s' * (absent != 1)}"
+            )
+        if row == "Zero-velocity":
+            if table == "Table 2":
+                causes.append(
+                    "the paper's Table 2 zero-velocity row is not the protocol's output: it "
+                    "needs no training, and the same code reproduces Table 1's exactly"
+                )
+        elif same_way := [
+            f"{ms} ms {zero:+.2f}"
+            for ms, diff, _ in cells
+            if (zero := self.zero_velocity_off.get((action, ms))) is not None
+            and abs(zero) > NOTABLE
+            and (zero > 0) == (diff > 0)
+        ]:
+            causes.append(
+                "the paper's own zero-velocity cell is off the same way: " + ", ".join(same_way)
+            )
+        crossed = []
+        for ms, _, paper in cells:
+            swing = self.swing.get((row, action, int(ms)))
+            if swing is not None and swing[0] <= paper <= swing[1]:
+                crossed.append((ms, *swing))
+        if crossed:
+            causes.append(
+                f"the paper's cell is inside this run's own swing from step {crossed[0][3]} "
+                "on: " + ", ".join(f"{ms} ms {lo:.2f}–{hi:.2f}" for ms, lo, hi, _ in crossed)
+            )
+        return causes
+
+
+def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> list[str]:
+    """Every cell further than ``NOTABLE`` from the paper, with what the runs show about
+    it (:class:`Evidence`): fewer steps than the paper's, absent training recordings, the
+    paper's own zero-velocity cell off the same way, the paper's value crossed during
+    training; then Table 2's cells split by the zero-velocity test."""
+    far: dict[tuple[str, str, str], list[tuple[str, float, float]]] = defaultdict(list)
+    for table, row, action, ms, *_, paper, diff in csv_rows[1:]:
+        if diff and abs(float(diff)) > NOTABLE:
+            far[(table, row, action)].append((ms, float(diff), float(paper)))
+    lines = [f"## Cells more than {NOTABLE} from the paper", ""]
+    if not far:
+        return [*lines, "None.", ""]
+    evidence = Evidence.of(runs, csv_rows)
+    for (table, row, action), cells in far.items():
+        reason = "; ".join(evidence.causes(table, row, action, cells)) or "no cause the runs show"
+        shown = ", ".join(f"{ms} ms {diff:+.2f}" for ms, diff, _ in cells)
+        lines.append(f"- {table}, {row}, {action}: {shown} ({reason})")
+    return [*lines, "", *_zero_velocity_agreement(csv_rows, evidence.zero_velocity_off)]
+
+
+def _zero_velocity_agreement(
+    csv_rows: list[list[str]], zero_velocity_off: dict[tuple[str, str], float]
+) -> list[str]:
+    """How far Table 2's trained cells are from the paper, split by whether the paper's
+    zero-velocity cell for the same action and horizon is the protocol's: the evidence
+    for reading a far Table 2 cell as the paper's printing rather than our training."""
+    split: dict[bool, list[float]] = {True: [], False: []}
+    for table, row, action, ms, *_, diff in csv_rows[1:]:
+        zero = zero_velocity_off.get((action, ms))
+        trained = row != "Zero-velocity" and action != "average"
+        if table == "Table 2" and trained and diff and zero is not None:
+            split[abs(zero) <= NOTABLE].append(abs(float(diff)))
+    if not split[True] or not split[False]:
+        return []
+    return [
+        f"Table 2's trained cells, by whether the paper's zero-velocity cell for the same "
+        f"action and horizon is within {NOTABLE} of what the protocol computes: where it "
+        f"is, ours are a median {statistics.median(split[True]):.2f} from the paper's "
+        f"({len(split[True])} cells); where it is not, "
+        f"{statistics.median(split[False]):.2f} ({len(split[False])} cells).",
+        "",
+    ]
+
+
+def _zero_velocity_differences(csv_rows: list[list[str]]) -> dict[tuple[str, str], float]:
+    """Our zero-velocity minus the paper's, by (action, ms). Zero-velocity needs no training,
+    so where its printed cell is off, the paper scored that action and horizon otherwise
+    than the protocol does, and its trained cells there may be off with it."""
+    return {
+        (action, ms): float(diff)
+        for _, row, action, ms, *_, diff in csv_rows[1:]
+        if row == "Zero-velocity" and diff
+    }
+
+
+def runs_section(runs: list[dict[str, Any]]) -> list[str]:
+    """How each run was made: job, row, steps, precision, device, commit, wall time."""
+    header = ["job", "row", "trained on", "seed", "steps", "precision", "device", "commit", "min"]
+    lines = ["## Runs", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for results in runs:
+        made = results.get("provenance", {})
+        commit = (made.get("commit") or "")[:7] + ("+dirty" if made.get("dirty") else "")
+        trained_on = results.get("trained_on", "all")
+        cells = [
+            results.get("_job", ""),
+            paper_row(results),
+            trained_on if isinstance(trained_on, str) else ", ".join(trained_on),
+            str(results.get("seed", "")),
+            str(results.get("step", "")),
+            str(made.get("precision") or ""),
+            str(made.get("device", "")),
+            commit,
+            f"{made['wall_s'] / 60:.1f}" if "wall_s" in made else "",
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
+    return [*lines, ""]
+
+
+def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[list[str]]]:
+    """Markdown and CSV rows from gathered cells (``runs``: how many results went in)."""
+    paper = published()
+    our_rows = sorted({row for row, _ in cells})
+    lines = [
+        "# motionlab report",
+        "",
+        f"{runs} runs. Ours: mean Euler-angle error of the final checkpoint (mean ± std "
+        "over seeds where several); paper: Martinez et al. 2017 as printed; "
+        f"diff = ours - paper; {MISSING} = not run or not evaluable.",
+        "",
+    ]
+    csv_rows = [["table", "row", "action", "ms", "ours", "ours_std", "runs", "paper", "diff"]]
+    paper_rows = {r for rows, _ in table_layout().values() for r in rows}
+    for table, (rows, actions) in table_layout().items():
+        # rows of our own (a study, a researcher's model), in the tables they have numbers for
+        own = [r for r in our_rows if r not in paper_rows]
+        for action in actions:
+            measured = [a for a in actions if a != "average"] if action == "average" else [action]
+            extra = [r for r in own if any((r, a) in cells for a in measured)]
+            lines += [f"## {table} — {action}", ""]
+            header = [
+                "row",
+                *(f"ours {m}" for m in PAPER_MS),
+                *(f"paper {m}" for m in PAPER_MS),
+                *(f"diff {m}" for m in PAPER_MS),
+            ]
+            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            for row in [*rows, *extra]:
+                if action == "average":
+                    ours, have = average_cell(cells, row, ACTIONS)
+                    label = f"{row} ({len(have)} of {len(ACTIONS)} actions)" if have else row
+                    theirs = published_average(paper, row, have)
+                else:
+                    ours, label = cells.get((row, action)), row
+                    theirs = paper.get((row, action))
+                diffs = []
+                for ms in PAPER_MS:
+                    mine = ours.mean(ms) if ours is not None else None
+                    pub = theirs[ms] if theirs else None
+                    diffs.append(MISSING if mine is None or pub is None else _signed(mine - pub))
+                    csv_rows.append(
+                        [
+                            table,
+                            row,
+                            action,
+                            str(ms),
+                            "" if mine is None else f"{mine:.4f}",
+                            "" if ours is None or ours.std(ms) is None else f"{ours.std(ms):.4f}",
+                            str(ours.runs(ms) if ours is not None else 0),
+                            "" if pub is None else f"{pub:.2f}",
+                            "" if mine is None or pub is None else f"{mine - pub:.4f}",
+                        ]
+                    )
+                published_cells = [f"{theirs[ms]:.2f}" if theirs else MISSING for ms in PAPER_MS]
+                lines.append(
+                    "| "
+                    + " | ".join(
+                        [label, *(_fmt(ours, m) for m in PAPER_MS), *published_cells, *diffs]
+                    )
+                    + " |"
+                )
+            lines.append("")
+        if table == "Table 2":
+            lines += [
+                "Average: a row with numbers for fewer than all 15 actions is set beside "
+                "the paper's cells averaged over the same actions, not its printed "
+                "15-action average.",
+                "",
+                "The paper's Table 2 zero-velocity row is not what the official protocol "
+                "computes (its greeting and phoning cells are identical); ours is the "
+                "protocol's.",
+                "",
+            ]
+    return "\n".join(lines), csv_rows
+
+
+def curves_by_row(cells: dict[tuple[str, str], Cell]) -> dict[str, dict[str, list[float]]]:
+    """Mean per-frame curve over seeds for each (row, action), for the figure."""
+    curves: dict[str, dict[str, list[float]]] = defaultdict(dict)
+    for (row, action), cell in cells.items():
+        if cell.curves:
+            length = min(len(c) for c in cell.curves)
+            curves[row][action] = [
+                statistics.fmean(c[k] for c in cell.curves) for k in range(length)
+            ]
+    return curves
+
+
+def write_report(
+    folder: Path,
+    out: Path | None = None,
+    markdown_path: Path | None = None,
+    bootstrap: Bootstrap | None = None,
+) -> list[Path]:
+    """report.md (or ``markdown_path``), report.csv and figure3.png of every run below
+    ``folder``, and for the runs that kept per-window errors protocols.csv and
+    protocols.png (every protocol with intervals); a ``notes.md`` in ``folder`` is
+    included as the report's prose."""
+    runs = find_results(folder)
+    if not runs:
+        raise SystemExit(
+            f"error: no results.json below {folder}: run an evaluation or a sweep first"
+        )
+    out = out or folder
+    out.mkdir(parents=True, exist_ok=True)
+    markdown_path = markdown_path or out / "report.md"
+    cells = gather(runs)
+    markdown, csv_rows = _tables(cells, len(runs))
+    figure = plot_error_curves(
+        curves_by_row(cells),
+        FIGURE_ACTIONS,
+        out / "figure3.png",
+        title="Error vs time (Figure 3 layout)",
+    )
+    protocol_lines, protocol_rows, averages = protocol_sections(runs, bootstrap or Bootstrap())
+    written = [markdown_path, out / "report.csv", figure]
+    bands = plot_protocol_averages(averages, out / "protocols.png") if averages else None
+    if protocol_rows:
+        with (out / "protocols.csv").open("w", newline="") as handle:
+            csv.writer(handle).writerows(protocol_rows)
+        written.append(out / "protocols.csv")
+    notes = folder / "notes.md"
+
+    def link(path: Path) -> str:
+        return Path(os.path.relpath(path, markdown_path.parent)).as_posix()
+
+    training = row_curves(runs)
+    training_figure = plot_training_curves(training, out / "training.png") if training else None
+    if training_figure:
+        written.append(training_figure)
+
+    extra = [
+        *differences_section(runs, csv_rows),
+        *([notes.read_text().rstrip(), ""] if notes.is_file() else []),
+        f"![Error vs time, Figure 3's actions]({link(figure)})",
+        "",
+        *protocol_lines,
+        *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
+        *curves_section(training, link(training_figure) if training_figure else None),
+        *runs_section(runs),
+    ]
+    markdown = markdown.rstrip("\n") + "\n\n" + "\n".join(extra)
+    print(markdown)
+    markdown_path.write_text(markdown.rstrip("\n") + "\n")
+    with (out / "report.csv").open("w", newline="") as handle:
+        csv.writer(handle).writerows(csv_rows)
+    return [*written, *([bands] if bands else [])]
