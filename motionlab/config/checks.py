@@ -14,7 +14,8 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from motionlab.data.h36m import FRAME_MS, TRAIN_SUBJECTS
-from motionlab.data.windows import MAX_FUTURE_FRAMES, PROTOCOLS
+from motionlab.data.protocols import PROTOCOLS
+from motionlab.data.windows import MAX_FUTURE_FRAMES
 from motionlab.errors import ConfigError
 
 PRECISIONS = ("32-true", "32", "bf16-mixed", "bf16-true", "16-mixed", "16-true", "64-true")

@@ -21,9 +21,10 @@ from motionlab.data.h36m import (
     sequence_ids,
 )
 from motionlab.data.normalization import Normalization
+from motionlab.data.protocols import ALL_STRIDE, OFFICIAL, get_protocol
 from motionlab.data.reader import DataError
 from motionlab.data.release import Recordings, load_recordings
-from motionlab.data.windows import ALL_STRIDE, cut_test_windows, protocol_window_starts
+from motionlab.data.windows import cut_test_windows
 
 
 @dataclass
@@ -68,19 +69,28 @@ class MotionData:
         return tuple(a for a in self.actions if a not in self.evaluable_actions)
 
     def test_windows(
-        self, action: str, future_frames: int, protocol: str = "srnn8", stride: int = ALL_STRIDE
+        self,
+        action: str,
+        future_frames: int,
+        protocol: str = OFFICIAL.name,
+        stride: int = ALL_STRIDE,
     ) -> np.ndarray:
         """An action's test windows under ``protocol`` (the official 8 by default):
         (windows, 50 + future_frames, width) float32."""
         first, second = self._test_pair(action)
-        return cut_test_windows(first, second, future_frames, protocol, stride)
+        starts = self.test_window_starts(action, future_frames, protocol, stride)
+        return cut_test_windows(first, second, starts, future_frames)
 
     def test_window_starts(
-        self, action: str, future_frames: int, protocol: str = "srnn8", stride: int = ALL_STRIDE
+        self,
+        action: str,
+        future_frames: int,
+        protocol: str = OFFICIAL.name,
+        stride: int = ALL_STRIDE,
     ) -> list[tuple[int, int]]:
         """(subaction, first 25 fps frame) of each window of :meth:`test_windows`."""
         first, second = self._test_pair(action)
-        return protocol_window_starts(protocol, len(first), len(second), future_frames, stride)
+        return get_protocol(protocol).window_starts(len(first), len(second), future_frames, stride)
 
     def _test_pair(self, action: str) -> tuple[np.ndarray, np.ndarray]:
         return (

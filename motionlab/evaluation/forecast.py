@@ -9,7 +9,8 @@ from torch import nn
 from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import FRAME_MS
 from motionlab.data.normalization import Normalization
-from motionlab.data.windows import ALL_STRIDE, SOURCE_FRAMES
+from motionlab.data.protocols import ALL_STRIDE, OFFICIAL
+from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.errors import ConfigError
 from motionlab.evaluation.kinematics import euler_positions
 from motionlab.evaluation.protocol import EulerForecast, to_euler
@@ -41,7 +42,7 @@ def forecast_positions(
     action: str,
     window: int,
     horizon_ms: int,
-    protocol: str = "srnn8",
+    protocol: str = OFFICIAL.name,
     stride: int = ALL_STRIDE,
 ):
     """(observed, ground truth, predicted) joint positions in mm of one test window of

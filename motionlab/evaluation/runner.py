@@ -11,7 +11,8 @@ from torch import nn
 
 from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import FPS, FRAME_MS, TEST_SUBJECT
-from motionlab.data.windows import ALL_STRIDE, SOURCE_FRAMES, SRNN_SEED
+from motionlab.data.protocols import ALL_STRIDE, OFFICIAL, get_protocol
+from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.evaluation.forecast import euler_forecaster
 from motionlab.evaluation.intervals import Bootstrap, average_interval, mean_interval
 from motionlab.evaluation.protocol import (
@@ -43,10 +44,7 @@ def protocol_description(
         "metric_mm": "mean per-joint position error in mm over the 22 moving joints, global "
         "translation and rotation removed",
     }
-    if protocol == "all":
-        description["stride"] = stride
-    else:
-        description["seed"] = SRNN_SEED
+    description.update(get_protocol(protocol).describe(stride))
     return description
 
 
@@ -62,7 +60,7 @@ def evaluate_model(
     horizon_ms: int = 1000,
     name: str | None = None,
     ms: Sequence[int] = REPORT_MS,
-    protocols: Sequence[str] = ("srnn8",),
+    protocols: Sequence[str] = (OFFICIAL.name,),
     stride: int = ALL_STRIDE,
     bootstrap: Bootstrap | None = None,
 ) -> dict[str, Any]:

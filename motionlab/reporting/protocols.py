@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from motionlab.data.windows import PROTOCOLS
+from motionlab.data.protocols import PROTOCOLS
 from motionlab.evaluation.intervals import (
     Bootstrap,
     average_interval,
