@@ -48,7 +48,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as cache:
 
         def load():
-            return load_motion_data(args.data, allow_missing=True, cache_dir=cache)
+            return load_motion_data(args.data, one_hot=False, allow_missing=True, cache_dir=cache)
 
         cold = timed(load, 1)
         cached = timed(load, args.repeats)
@@ -66,6 +66,7 @@ def main() -> None:
         learned = timed(lambda: evaluate_model(network, data, 1000), args.repeats)
         full = load_motion_data(
             write_synthetic_release(Path(cache) / "synthetic", subjects=(1, 5)),
+            one_hot=False,
             allow_missing=True,
             cache_dir=cache,
         )

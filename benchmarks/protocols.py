@@ -43,7 +43,7 @@ def main() -> None:
     parser.add_argument("--data", type=Path, default=DEFAULT_DATA)
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    data = load_motion_data(args.data, actions="all", allow_missing=True)
+    data = load_motion_data(args.data, actions="all", one_hot=False, allow_missing=True)
     torch.manual_seed(0)
     model = Seq2SeqGRU(data.width, 1024).eval()
     print(f"threads: {torch.get_num_threads()}, actions: {len(data.evaluable_actions)}")

@@ -14,26 +14,23 @@ from __future__ import annotations
 from typing import Any
 
 import hydra
+from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from motionlab.config.build import eval_arguments
 from motionlab.config.checks import EVALUATE_RULES, check
 from motionlab.config.friendly import friendly_errors
 from motionlab.config.targets import load_forecaster
 from motionlab.evaluation.results import print_and_write
-from motionlab.evaluation.runner import evaluate_model
+from motionlab.evaluation.runner import Evaluation
 
 
 def evaluate(cfg: DictConfig) -> dict[str, Any]:
     """Evaluate what ``cfg`` names on the protocol; return the results."""
     check(cfg, EVALUATE_RULES)
     forecaster = load_forecaster(cfg)
-    results = evaluate_model(
-        forecaster.model,
-        forecaster.data,
-        horizon_ms=int(cfg.horizon_ms),
-        name=forecaster.name,
-        **eval_arguments(cfg.eval),
+    evaluation: Evaluation = instantiate(cfg.eval, _convert_="all")
+    results = evaluation(
+        forecaster.model, forecaster.data, horizon_ms=int(cfg.horizon_ms), name=forecaster.name
     )
     results["row"], results["trained_on"] = forecaster.row, forecaster.trained_on
     results["config"] = OmegaConf.to_container(cfg, resolve=True)

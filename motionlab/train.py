@@ -15,7 +15,6 @@ checkpoints (one per evaluation, plus last.ckpt), and results.json of the final 
 
 from __future__ import annotations
 
-import json
 import shutil
 from datetime import datetime, timezone
 from pathlib import Path
@@ -26,11 +25,10 @@ import lightning as L
 from hydra.utils import instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
-from motionlab.config.build import actions_of, data_arguments, eval_arguments, window_arguments
 from motionlab.config.checks import TRAIN_RULES, check
 from motionlab.config.friendly import friendly_errors
 from motionlab.evaluation.results import print_and_write
-from motionlab.evaluation.runner import evaluate_model
+from motionlab.evaluation.runner import Evaluation
 from motionlab.models.contract import is_trainable
 from motionlab.training.checkpoints import AtomicCheckpointIO, check_checkpoint
 from motionlab.training.curves import write_curves
@@ -42,14 +40,13 @@ from motionlab.training.provenance import git_commit, provenance
 
 def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
     """The data module and the LightningModule that ``cfg`` describes."""
-    datamodule = MotionDataModule(
-        **data_arguments(cfg.data),
-        **window_arguments(cfg.data),
-        horizon_ms=int(cfg.data.horizon_ms),
+    datamodule: MotionDataModule = instantiate(
+        cfg.data,
         eval_horizon_ms=int(cfg.eval_horizon_ms),
         batch_size=int(cfg.batch_size),
         seed=int(cfg.seed),
         num_workers=int(cfg.num_workers),
+        _convert_="all",
     )
     data = datamodule.load()
     module = MotionForecaster(
@@ -68,19 +65,15 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     """Fit, then evaluate the final weights; returns the results (also written to disk).
 
     Models with nothing to learn (the baselines) are evaluated straight away, so a sweep
-    over every row of a table needs no special case. A run folder that already holds
-    results (a sweep run again into the same ``hydra.sweep.dir``) is not run again; one
-    that holds ``checkpoints/last.ckpt`` continues from it exactly.
+    over every row of a table needs no special case. A run folder that holds
+    ``checkpoints/last.ckpt`` (a sweep run again into the same ``hydra.sweep.dir``)
+    continues from it exactly.
     """
     check(cfg, TRAIN_RULES)
     if cfg.ckpt_path:
         check_checkpoint("ckpt_path", to_absolute_path(str(cfg.ckpt_path)))
     started, code = datetime.now(timezone.utc), git_commit()
     run_dir = Path(str(cfg.paths.run_dir))
-    finished = run_dir / "results.json"
-    if finished.exists():
-        print(f"{finished} exists: this job has finished, nothing to do")
-        return json.loads(finished.read_text())
     L.seed_everything(int(cfg.seed), workers=True, verbose=False)
     datamodule, module = build(cfg)
     if not is_trainable(module.model):
@@ -117,15 +110,13 @@ def _final_results(
 ) -> dict[str, Any]:
     """The final weights scored by ``cfg.eval``, with what the report needs to group runs
     (row, action trained on, seed, config) and how the run was made."""
-    results = evaluate_model(
-        module.model.to(module.device),
-        datamodule.load(),
-        horizon_ms=int(cfg.eval_horizon_ms),
-        **eval_arguments(cfg.eval),
+    evaluation: Evaluation = instantiate(cfg.eval, _convert_="all")
+    results = evaluation(
+        module.model.to(module.device), datamodule.load(), horizon_ms=int(cfg.eval_horizon_ms)
     )
     results["provenance"] = made
     results["row"] = cfg.row
-    results["trained_on"] = actions_of(cfg.data)
+    results["trained_on"] = datamodule.trained_on
     results["seed"] = int(cfg.seed)
     results["step"] = step
     results["checkpoint"] = checkpoint
@@ -145,7 +136,7 @@ def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
     if hydra_cfg.mode is not None and hydra_cfg.mode.name == "MULTIRUN":
         name = str(hydra_cfg.sweep.subdir)
     else:
-        trained_on = actions_of(cfg.data)
+        trained_on = results.get("trained_on", "all")
         name = job_name(
             hydra_cfg.runtime.choices.get("experiment") or "run",
             trained_on if isinstance(trained_on, str) and trained_on != "all" else None,
@@ -157,6 +148,10 @@ def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
 @hydra.main(version_base="1.3", config_path="../conf", config_name="train")
 @friendly_errors
 def main(cfg: DictConfig) -> None:
+    finished = Path(str(cfg.paths.run_dir)) / "results.json"
+    if finished.exists():  # a sweep run again into its folder: leave the job as it is
+        print(f"{finished.parent}: finished (its results.json is there), nothing to do")
+        return
     results = train(cfg)
     if not results:  # a data-parallel run's other processes
         return

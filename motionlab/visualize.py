@@ -13,14 +13,15 @@ from __future__ import annotations
 from pathlib import Path
 
 import hydra
+from hydra.utils import instantiate
 from omegaconf import DictConfig
 
-from motionlab.config.build import eval_arguments
 from motionlab.config.checks import EVALUATE_RULES, check
 from motionlab.config.friendly import friendly_errors
 from motionlab.config.targets import load_forecaster
 from motionlab.drawing.poses import save_animation, save_strip
 from motionlab.evaluation.forecast import forecast_positions
+from motionlab.evaluation.runner import Evaluation
 from motionlab.models.contract import model_name
 
 
@@ -29,15 +30,15 @@ from motionlab.models.contract import model_name
 def main(cfg: DictConfig) -> None:
     check(cfg, EVALUATE_RULES)
     forecaster = load_forecaster(cfg)
-    protocols = eval_arguments(cfg.eval)["protocols"]
+    evaluation: Evaluation = instantiate(cfg.eval, _convert_="all")
     observed, truth, predicted = forecast_positions(
         forecaster.model,
         forecaster.data,
         str(cfg.action),
         int(cfg.window),
         int(cfg.horizon_ms),
-        protocols[0],
-        int(cfg.eval.stride),
+        evaluation.protocols[0],
+        evaluation.all_stride,
     )
     name = forecaster.name or model_name(forecaster.model)
     title = f"{name} — {cfg.action}, window {cfg.window}"

@@ -8,10 +8,13 @@ import sys
 from pathlib import Path
 
 import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig
 
 from motionlab.data.synthetic import write_synthetic_release
 
 REPO = Path(__file__).resolve().parents[1]
+CONF = REPO / "conf"
 #: Where the commands look (MOTIONLAB_H36M, else the README's data/h3.6m.zip), then the
 #: shared development copy beside the checkout.
 REAL_DATA_PLACES = [
@@ -91,3 +94,14 @@ def tiny_table(tmp_path: Path):
         return [f"hydra.searchpath=[file://{extra}]", "+table=tiny"]
 
     return make
+
+
+def compose_config(
+    name: str, *overrides: str, run_dir: Path | None = None, hydra: bool = False
+) -> DictConfig:
+    """The command ``name``'s configuration (``train``, ``evaluate``, ...) with the given
+    command-line overrides, composed as the command composes it; ``run_dir`` stands in for
+    the run folder Hydra would make, ``hydra`` keeps the ``hydra`` node."""
+    extra = [f"paths.run_dir={run_dir}"] if run_dir is not None else []
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose(name, overrides=[*extra, *overrides], return_hydra_config=hydra)

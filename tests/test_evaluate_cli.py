@@ -10,11 +10,9 @@ import sys
 from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_dir
+from conftest import compose_config
 
 from motionlab.evaluate import evaluate
-
-CONF = str(Path(__file__).resolve().parents[1] / "conf")
 
 
 def run_cli(*overrides: str, cwd: Path) -> subprocess.CompletedProcess:
@@ -34,16 +32,13 @@ def run_cli_module(module: str, *overrides: str, cwd: Path) -> subprocess.Comple
 
 
 def test_compose_and_evaluate_running_average(synthetic_folder: Path, tmp_path: Path) -> None:
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose(
-            "evaluate",
-            overrides=[
-                "model=running_average",
-                "model.frames=4",
-                f"data.path={synthetic_folder}",
-                f"paths.run_dir={tmp_path}",
-            ],
-        )
+    cfg = compose_config(
+        "evaluate",
+        "model=running_average",
+        "model.frames=4",
+        f"data.path={synthetic_folder}",
+        f"paths.run_dir={tmp_path}",
+    )
     results = evaluate(cfg)
     assert results["model"] == "running_average_4"
     assert results["ms"] == [80, 160, 320, 400, 560, 1000]
@@ -98,8 +93,7 @@ def test_results_carry_the_3d_error_beside_the_euler_error(
         f"data.path={synthetic_folder}",
         f"paths.run_dir={tmp_path}",
     ]
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("evaluate", overrides=overrides)
+    cfg = compose_config("evaluate", *overrides)
     results = evaluate(cfg)
     assert set(results["actions_mm"]) == set(results["actions"])
     assert results["average_mm"]["80"] > 0 and len(results["per_frame_mm"]["walking"]) == 25

@@ -2,16 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
+from conftest import compose_config
 from hydra.utils import instantiate
 
 from motionlab.training.optim import VelocitySGD
-
-CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
 def trajectory(optimizer_class, rates, **options) -> list[float]:
@@ -47,8 +43,7 @@ def test_equals_torch_momentum_while_the_rate_is_constant_and_not_after_a_drop()
 
 
 def test_the_preset_drops_the_rate_tenfold_past_1500_and_4500() -> None:
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("train", overrides=["optim=prior_work"])
+    cfg = compose_config("train", "optim=prior_work")
     p = torch.nn.Parameter(torch.zeros(1))
     optimizer = instantiate(cfg.optim.optimizer)([p])
     scheduler = instantiate(cfg.optim.scheduler)(optimizer)

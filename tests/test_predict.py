@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from conftest import compose_config
 
 from motionlab.data import load_motion_data
 from motionlab.errors import ConfigError
@@ -18,14 +19,9 @@ from motionlab.evaluation.forecast import euler_forecaster
 from motionlab.predict import Predictor
 from motionlab.train import train
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
-
 
 def compose_train(*overrides: str):
-    from hydra import compose, initialize_config_dir
-
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return compose("train", overrides=list(overrides))
+    return compose_config("train", *overrides)
 
 
 @pytest.fixture(scope="module")

@@ -370,8 +370,8 @@ def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) ->
 def test_bf16_training_defers_the_gate_weights_and_stays_as_close_to_fp32(build, monkeypatch):
     """On a CPU under bf16 autocast the gate products of a sequence run through deferred
     weights; the gradients are as close to fp32's as those of the plain bf16 products."""
-    from motionlab.models.prior_work import lstm as lstm_module
     from motionlab.models.fused import deferred
+    from motionlab.models.prior_work import lstm as lstm_module
 
     torch.manual_seed(0)
     model = build()

@@ -38,8 +38,8 @@ def test_zip_and_folder_give_identical_arrays(small_release: Path, tmp_path: Pat
     zipped = write_synthetic_release(
         tmp_path, actions=("walking", "eating"), frames=360, as_zip=True
     )
-    a = load_motion_data(small_release, actions=["walking", "eating"])
-    b = load_motion_data(zipped, actions=["walking", "eating"])
+    a = load_motion_data(small_release, actions=["walking", "eating"], one_hot=False)
+    b = load_motion_data(zipped, actions=["walking", "eating"], one_hot=False)
     assert a.train.keys() == b.train.keys() and len(a.train) == 24
     for key in a.train:
         assert np.array_equal(a.train[key], b.train[key])
@@ -72,7 +72,7 @@ def test_missing_files_are_all_listed(tmp_path: Path) -> None:
     skip = ["S5/walking_2", "S7/eating_1", "S9/walking_1"]
     path = write_synthetic_release(tmp_path, actions=("walking", "eating"), frames=360, skip=skip)
     with pytest.raises(DataError) as info:
-        load_motion_data(path, actions=["walking", "eating"])
+        load_motion_data(path, actions=["walking", "eating"], one_hot=False)
     message = str(info.value)
     assert "3 of 28" in message and "allow_missing" in message
     for name in skip:
@@ -84,7 +84,9 @@ def test_allow_missing_skips_with_one_warning(tmp_path: Path, caplog) -> None:
         tmp_path, actions=("walking", "eating"), frames=360, skip=["S5/walking_2", "S7/eating_1"]
     )
     with caplog.at_level(logging.WARNING):
-        data = load_motion_data(path, actions=["walking", "eating"], allow_missing=True)
+        data = load_motion_data(
+            path, actions=["walking", "eating"], one_hot=False, allow_missing=True
+        )
     warnings = [r for r in caplog.records if r.levelno >= logging.WARNING]
     assert len(warnings) == 1 and "S5/walking_2 S7/eating_1" in warnings[0].getMessage()
     assert data.evaluable_actions == ("eating",)
@@ -174,8 +176,10 @@ def test_changed_file_is_read_again(tmp_path: Path) -> None:
 def test_training_on_some_subjects_reads_and_standardises_only_theirs(
     small_release: Path, tmp_path: Path
 ) -> None:
-    everyone = load_motion_data(small_release, "walking", cache_dir=tmp_path)
-    some = load_motion_data(small_release, "walking", cache_dir=tmp_path, train_subjects=(1, 6))
+    everyone = load_motion_data(small_release, "walking", one_hot=False, cache_dir=tmp_path)
+    some = load_motion_data(
+        small_release, "walking", one_hot=False, cache_dir=tmp_path, train_subjects=(1, 6)
+    )
     assert {s.subject for s in everyone.train} == {1, 6, 7, 8, 9, 11}
     assert {s.subject for s in some.train} == {1, 6}
     assert some.test.keys() == everyone.test.keys()  # the test subject is never narrowed

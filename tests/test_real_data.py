@@ -33,7 +33,7 @@ EVALUABLE_IN_SHARED_COPY = (
 
 @pytest.fixture(scope="module")
 def data(real_data: Path):
-    return load_motion_data(real_data, actions="all", allow_missing=True)
+    return load_motion_data(real_data, actions="all", one_hot=False, allow_missing=True)
 
 
 def test_the_shared_copy_has_exactly_eleven_evaluable_actions(data, real_data: Path) -> None:

@@ -116,7 +116,7 @@ def test_both_phases_add_the_odd_frames_of_each_training_recording(synthetic_fol
     from motionlab.data import load_motion_data
     from motionlab.data.reader import parse_sequence
 
-    data = load_motion_data(synthetic_folder, actions=["walking"], both_phases=True)
+    data = load_motion_data(synthetic_folder, actions=["walking"], one_hot=False, both_phases=True)
     assert len(data.training_sequences()) == 2 * len(data.train)
     [(sequence, odd)] = [(s, x) for s, x in data.train_second_phase.items() if s.subject == 1][:1]
     raw = parse_sequence(

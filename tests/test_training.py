@@ -7,20 +7,18 @@ from pathlib import Path
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
+from conftest import compose_config
 from omegaconf import DictConfig
 
 from motionlab.data.synthetic import write_synthetic_release
 from motionlab.evaluate import evaluate
 from motionlab.train import train
 
-CONF = str(Path(__file__).resolve().parents[1] / "conf")
 TINY = ["data=synthetic", "model.hidden_size=16", "trainer.enable_progress_bar=false"]
 
 
 def config(run_dir: Path, *overrides: str, name: str = "train") -> DictConfig:
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        return compose(name, overrides=[f"paths.run_dir={run_dir}", *overrides])
+    return compose_config(name, *overrides, run_dir=run_dir)
 
 
 @pytest.mark.parametrize(
@@ -236,3 +234,28 @@ def test_gradients_are_clipped_and_the_norm_before_clipping_is_logged() -> None:
         [(b - p.detach()).flatten() for b, p in zip(watch.before, module.parameters(), strict=True)]
     )
     assert torch.linalg.vector_norm(update).item() == pytest.approx(lr * clip, rel=1e-4)
+
+
+def test_a_finished_run_run_again_touches_nothing(tmp_path: Path, cli) -> None:
+    """The same run folder again (a sweep re-run, or hydra.run.dir= by hand): one line says
+    the job is done; its results, checkpoints and curves are left exactly as they were."""
+    run = tmp_path / "run"
+    command = [
+        *TINY,
+        "model.hidden_size=8",
+        "trainer.max_steps=2",
+        "trainer.val_check_interval=2",
+        f"hydra.run.dir={run}",
+    ]
+    first = cli("motionlab.train", *command)
+    assert first.returncode == 0, first.stderr[-2000:]
+    kept = [p for p in run.rglob("*") if p.is_file() and ".hydra" not in p.parts]
+    kept = [p for p in kept if p.suffix != ".log"]
+    before = {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in kept}
+    assert run / "results.json" in before
+
+    again = cli("motionlab.train", *command)
+    assert again.returncode == 0, again.stderr[-2000:]
+    said = [line for line in again.stdout.splitlines() if line.strip()]
+    assert said == [f"{run}: finished (its results.json is there), nothing to do"], said
+    assert {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in kept} == before

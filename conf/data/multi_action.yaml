@@ -1,4 +1,6 @@
-# All 15 actions in one model (the paper's "MA" rows).
+# All 15 actions in one model (the paper's "MA" rows). The group builds the data module
+# (motionlab/training/datamodule.py); these are its options and their only defaults.
+_target_: motionlab.training.datamodule.MotionDataModule
 path: ${oc.env:MOTIONLAB_H36M,data/h3.6m.zip}  # h3.6m.zip itself, or the folder holding S1/
 actions: all
 one_hot: true          # supervised multi-action: append the action label; false = unsupervised

@@ -6,3 +6,4 @@ residual: true
 tied: ${weights.tied}   # weights=tied|untied
 decoding: ${loss.decoding}  # loss=sampling|supervised
 init: tensorflow      # the official TF 1.x initialisation; `pytorch` for PyTorch's defaults
+impl: auto            # the GRU's implementation: auto (fused on a CPU in fp32), fused, reference

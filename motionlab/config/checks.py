@@ -78,7 +78,11 @@ def _protocols(value: Any) -> bool:
 
 EVAL_RULES: list[Rule] = [
     ("eval.protocol", _protocols, "one of " + ", ".join(PROTOCOLS) + ", or a list of them"),
-    ("eval.stride", _positive_whole, "a positive whole number of frames"),
+    (
+        "eval.stride",
+        lambda v: v is None or _positive_whole(v),
+        "null or a positive whole number of frames",
+    ),
     ("eval.bootstrap.resamples", _positive_whole, "a positive whole number, e.g. 1000"),
     ("eval.bootstrap.seed", _whole, "a whole number"),
     ("eval.bootstrap.level", lambda v: _positive_number(v) and v < 1, "between 0 and 1"),

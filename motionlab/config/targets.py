@@ -6,11 +6,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from hydra.utils import to_absolute_path
+from hydra.utils import instantiate, to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 from torch import nn
 
-from motionlab.config.build import data_from_config
 from motionlab.data import MotionData
 from motionlab.models.contract import build_forecaster, model_name
 from motionlab.training.checkpoints import load_checkpoint
@@ -34,7 +33,7 @@ def load_forecaster(cfg: DictConfig) -> EvaluationTarget:
     the test subject's recordings are read.
     """
     if not cfg.ckpt:
-        data = data_from_config(cfg.data)
+        data = instantiate(cfg.data, _convert_="all").load()
         model, _ = build_forecaster(
             OmegaConf.to_container(cfg.model, resolve=True),
             data.width,
@@ -43,13 +42,15 @@ def load_forecaster(cfg: DictConfig) -> EvaluationTarget:
         return EvaluationTarget(model.to(cfg.device), data)
     module = load_checkpoint(to_absolute_path(str(cfg.ckpt)), cfg.device)
     actions = list(module.hparams.actions)
-    data = data_from_config(
-        cfg.data,
+    # a partial, completed with objects (instantiate would turn them into configs)
+    datamodule = instantiate(cfg.data, _partial_=True, _convert_="all")
+    data = datamodule(
         normalization=module.normalization,
         with_train=False,
         actions=actions,
+        action=None,
         one_hot=module.hparams.one_hot,
-    )
+    ).load()
     return EvaluationTarget(
         module.model,
         data,

@@ -102,7 +102,8 @@ class MotionData:
 def load_motion_data(
     path: str | os.PathLike[str],
     actions: str | list[str] | tuple[str, ...] = "all",
-    one_hot: bool = False,
+    *,
+    one_hot: bool,
     allow_missing: bool = False,
     cache_dir: str | os.PathLike[str] | None = None,
     normalization: Normalization | None = None,

@@ -15,7 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
+from motionlab.data.cache import default_cache_dir
 from motionlab.data.h36m import ACTIONS, NUM_COLUMNS, SUBJECTS, SequenceId, sequence_ids
+
+#: Bump when the generator changes, so cached synthetic releases are regenerated.
+SYNTHETIC_VERSION = "v2"
 
 #: 50 Hz frames per generated recording: long enough for the protocol's test windows
 #: (it needs more than 166 frames at 25 fps).
@@ -103,3 +107,10 @@ def ensure_synthetic_release(folder: str | os.PathLike[str]) -> Path:
     except OSError:  # another process finished first
         shutil.rmtree(staging, ignore_errors=True)
     return dataset
+
+
+def cached_synthetic_release(cache_dir: str | os.PathLike[str] | None = None) -> Path:
+    """The synthetic release ``data=synthetic`` reads: generated once into the cache folder
+    (``cache_dir``, else the default cache) and reused by every later run."""
+    folder = Path(cache_dir).expanduser() if cache_dir else default_cache_dir()
+    return ensure_synthetic_release(folder / f"synthetic-{SYNTHETIC_VERSION}")

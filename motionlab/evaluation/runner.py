@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -161,3 +162,36 @@ def window_intervals(
         bounds = average_interval(at_ms, bootstrap)
         intervals["average"] = {str(m): bounds[:, i].tolist() for i, m in enumerate(reported)}
     return intervals
+
+
+@dataclass
+class Evaluation:
+    """What the ``eval`` config group builds: the protocols a final evaluation scores (one
+    name or a list), the ``all`` protocol's stride (None: the protocol's own) and the
+    bootstrap of the intervals. Calling it scores a model on them."""
+
+    protocol: str | list[str] = OFFICIAL.name
+    stride: int | None = None
+    bootstrap: Bootstrap = field(default_factory=Bootstrap)
+
+    @property
+    def protocols(self) -> list[str]:
+        return [self.protocol] if isinstance(self.protocol, str) else list(self.protocol)
+
+    @property
+    def all_stride(self) -> int:
+        """The ``all`` protocol's stride in frames."""
+        return ALL_STRIDE if self.stride is None else self.stride
+
+    def __call__(
+        self, model: nn.Module, data: MotionData, horizon_ms: int, name: str | None = None
+    ) -> dict[str, Any]:
+        return evaluate_model(
+            model,
+            data,
+            horizon_ms=horizon_ms,
+            name=name,
+            protocols=self.protocols,
+            stride=self.all_stride,
+            bootstrap=self.bootstrap,
+        )

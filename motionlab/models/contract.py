@@ -57,14 +57,14 @@ outside motionlab loads wherever its module is importable.
 
 from __future__ import annotations
 
-import importlib
 import inspect
+import logging
 from collections.abc import Sequence
 from typing import Any, ClassVar, Literal
 
 import torch
 from hydra.errors import InstantiationException
-from hydra.utils import instantiate
+from hydra.utils import get_object, instantiate
 from torch import nn
 from torch.nn import functional as F
 
@@ -135,22 +135,6 @@ def model_loss(model: nn.Module, predicted: torch.Tensor, targets: torch.Tensor)
     return loss(predicted, targets) if callable(loss) else F.mse_loss(predicted, targets)
 
 
-def _locate(path: str) -> Any:
-    """The object a dotted path names: the longest importable module, then attributes."""
-    parts = path.split(".")
-    for split in range(len(parts) - 1, 0, -1):
-        try:
-            found = importlib.import_module(".".join(parts[:split]))
-        except ModuleNotFoundError as error:
-            if error.name and not ".".join(parts[:split]).startswith(error.name):
-                raise  # the module exists but imports something missing
-            continue
-        for attribute in parts[split:]:
-            found = getattr(found, attribute)
-        return found
-    raise ImportError(f"no module named {parts[0]!r}")
-
-
 def _accepts(factory: Any, parameter: str) -> bool:
     try:
         return parameter in inspect.signature(factory).parameters
@@ -171,13 +155,18 @@ def build_forecaster(
     target = config.get("_target_")
     if not target:
         raise ConfigError("model._target_ is not set: name the forecaster's class or factory")
+    hydra_log = logging.getLogger("hydra.utils")  # it logs the failure we report in one line
+    was_disabled, hydra_log.disabled = hydra_log.disabled, True
     try:
-        factory = _locate(str(target))
+        factory = get_object(str(target))
     except (ImportError, AttributeError) as error:
+        cause = error.__cause__ or error
         raise ConfigError(
-            f"model._target_={target}: cannot import it ({type(error).__name__}: {error}); "
+            f"model._target_={target}: cannot import it ({type(cause).__name__}: {cause}); "
             "is its module on PYTHONPATH?"
         ) from None
+    finally:
+        hydra_log.disabled = was_disabled
     declared = space_of(factory)
     input_size = input_size_for(declared, normalized_width)
     extra: dict[str, Any] = {}

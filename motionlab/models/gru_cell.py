@@ -7,9 +7,9 @@ the reset gate multiplies the state *before* the candidate's matrix product (PyT
 the official one is the default: Glorot-uniform over each full [input; state] kernel, gate
 biases 1, candidate bias 0. ``init="pytorch"`` gives PyTorch's defaults instead.
 
-The arithmetic lives in the implementations that run a stack of these cells
-(:mod:`motionlab.models.gru` and :mod:`motionlab.models.fused`), which both import this
-module and not each other's.
+The arithmetic lives in the implementations that run a stack of these cells: the reference
+in :mod:`motionlab.models.gru`, which picks an implementation, and the fused one in
+:mod:`motionlab.models.fused`, which needs only this module (never ``gru``).
 """
 
 from __future__ import annotations

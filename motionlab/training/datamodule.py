@@ -1,4 +1,8 @@
-"""The LightningDataModule: training windows, and the protocol's test windows as validation."""
+"""The LightningDataModule: training windows, and the protocol's test windows as validation.
+
+It is what the ``data=...`` config group builds (``hydra.utils.instantiate(cfg.data, ...)``):
+the group's keys are its arguments, and their defaults live in the group's yaml only.
+"""
 
 from __future__ import annotations
 
@@ -9,50 +13,73 @@ import torch
 from torch.utils.data import DataLoader
 
 from motionlab.data.dataset import MotionData, load_motion_data
-from motionlab.data.h36m import FRAME_MS, TRAIN_SUBJECTS
+from motionlab.data.h36m import FRAME_MS
 from motionlab.data.normalization import Normalization
 from motionlab.data.sampling import EpochWindows, TrainingWindows
+from motionlab.data.synthetic import cached_synthetic_release
 from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.errors import ConfigError
 
 
 class MotionDataModule(L.LightningDataModule):
-    """Serves the seeded training stream and the 8 official windows per action."""
+    """Serves the seeded training stream and the 8 official windows per action.
+
+    Every data option is required (``conf/data/`` holds their values and says why); the
+    training run's own keys (``batch_size``, ``seed``, ``num_workers``, ``eval_horizon_ms``)
+    are given by the command that trains, and an evaluating command gives none of them.
+    """
 
     def __init__(
         self,
+        *,
         path: str,
-        actions: str | list[str] = "all",
-        one_hot: bool = True,
-        allow_missing: bool = False,
-        cache_dir: str | None = None,
-        horizon_ms: int = 400,
-        eval_horizon_ms: int = 1000,
-        batch_size: int = 16,
-        seed: int = 0,
+        actions: str | list[str],
+        one_hot: bool,
+        allow_missing: bool,
+        cache_dir: str | None,
+        synthetic: bool,
+        windows: str,
+        window_frames: int | None,
+        window_stride: int,
+        both_phases: bool,
+        train_subjects: list[int] | tuple[int, ...],
+        horizon_ms: int | None = None,
+        action: str | None = None,
+        eval_horizon_ms: int | None = None,
+        batch_size: int | None = None,
+        seed: int | None = None,
         num_workers: int = 0,
         normalization: Normalization | None = None,
-        both_phases: bool = False,
-        windows: str = "random",
-        window_frames: int | None = None,
-        window_stride: int = 100,
-        train_subjects: tuple[int, ...] = TRAIN_SUBJECTS,
+        with_train: bool = True,
     ) -> None:
+        """``horizon_ms``: the loss horizon (``horizon=...`` sets it; an evaluating command
+        has none); ``action``: the one action of ``data=single_action`` (its ``actions`` is
+        that action too); ``normalization``: statistics to use instead of the training
+        recordings' (a checkpoint's); ``with_train=False`` reads the test subject only."""
         super().__init__()
-        self.path, self.actions, self.one_hot = path, actions, one_hot
+        self.actions = actions if isinstance(actions, str) else [str(a) for a in actions]
+        if action is not None and self.actions not in (action, [action]):
+            raise ConfigError(f"data.action={action} but data.actions={actions}: give one")
+        self.path = str(cached_synthetic_release(cache_dir) if synthetic else path)
+        self.one_hot, self.allow_missing, self.cache_dir = one_hot, allow_missing, cache_dir
         #: training batches per epoch of windows (data.windows=strided; None: an endless
         #: stream without epochs)
         self.batches_per_epoch: int | None = None
-        self.allow_missing, self.cache_dir = allow_missing, cache_dir
-        self.target_frames = horizon_ms // FRAME_MS
-        self.eval_frames = eval_horizon_ms // FRAME_MS
+        self.eval_frames = eval_horizon_ms // FRAME_MS if eval_horizon_ms else None
         self.batch_size, self.seed, self.num_workers = batch_size, seed, num_workers
-        self.normalization = normalization
+        self.normalization, self.with_train = normalization, with_train
         self.both_phases, self.windows = both_phases, windows
-        self.window_frames = window_frames or SOURCE_FRAMES + self.target_frames
+        if window_frames is None and horizon_ms is not None:
+            window_frames = SOURCE_FRAMES + horizon_ms // FRAME_MS
+        self.window_frames = window_frames
         self.window_stride = window_stride
-        self.train_subjects = train_subjects
+        self.train_subjects = tuple(int(s) for s in train_subjects)
         self.data: MotionData | None = None
+
+    @property
+    def trained_on(self) -> str | list[str]:
+        """What the report groups a run by: ``"all"``, one action, or a list of them."""
+        return self.actions
 
     def prepare_data(self) -> None:
         """Fill the parse cache (reading only; nothing is written beside the data)."""
@@ -63,10 +90,11 @@ class MotionDataModule(L.LightningDataModule):
             self.data = load_motion_data(
                 self.path,
                 self.actions,
-                self.one_hot,
-                self.allow_missing,
-                self.cache_dir,
+                one_hot=self.one_hot,
+                allow_missing=self.allow_missing,
+                cache_dir=self.cache_dir,
                 normalization=self.normalization,
+                with_train=self.with_train,
                 both_phases=self.both_phases,
                 train_subjects=self.train_subjects,
             )
