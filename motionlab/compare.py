@@ -13,41 +13,43 @@ interval that excludes 0 says the difference is unlikely to come from the window
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
+from motionlab.config.friendly import friendly_errors
 from motionlab.evaluation.intervals import Bootstrap, average_interval, paired_difference
+from motionlab.evaluation.schema import Results, ResultsError, read_results
+from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.protocols import per_window_views
 
 
-def load(path: Path) -> dict[str, Any]:
+def load(path: Path) -> Results:
+    """The results file ``path`` is, or the one in the folder ``path`` is."""
     file = path / "results.json" if path.is_dir() else path
     if not file.is_file():
-        raise SystemExit(f"error: {path}: no results.json there")
-    return json.loads(file.read_text())
+        raise ResultsError(f"{path}: no results.json there")
+    return read_results(file)
 
 
-def windows_of(results: dict[str, Any], protocol: str) -> dict[str, list] | None:
+def windows_of(results: Results, protocol: str) -> dict[str, list] | None:
     """The windows a run scored under ``protocol`` (None when the file does not list them:
-    a file from before protocols were added, whose windows are the official ones)."""
-    scored = results.get("protocols", {}).get(protocol)
-    return scored.get("windows") if scored else None
+    the single-protocol layout, whose windows are the official ones)."""
+    scores = results.protocols.get(protocol)
+    return scores.windows if scores else None
 
 
 def compare(
-    a: dict[str, Any], b: dict[str, Any], protocol: str, metric: str, bootstrap: Bootstrap
+    a: Results, b: Results, protocol: str, metric: str, bootstrap: Bootstrap
 ) -> tuple[list[int], dict[str, tuple[np.ndarray, np.ndarray]]]:
     """{action or "average": (mean difference b - a, interval (2, ms))}."""
     views_a, views_b = per_window_views(a), per_window_views(b)
     for name, views in (("A", views_a), ("B", views_b)):
         if metric not in views.get(protocol, {}):
             raise SystemExit(f"error: run {name} has no per-window {metric} errors for {protocol}")
-    ms = [int(m) for m in a["ms"]]
-    if ms != [int(m) for m in b["ms"]]:
-        raise SystemExit(f"error: the runs report different horizons: {a['ms']} and {b['ms']}")
+    ms = list(a.ms)
+    if ms != list(b.ms):
+        raise SystemExit(f"error: the runs report different horizons: {a.ms} and {b.ms}")
     windows_a, windows_b = windows_of(a, protocol), windows_of(b, protocol)
     actions = [x for x in views_a[protocol][metric] if x in views_b[protocol][metric]]
     if not actions:
@@ -68,25 +70,28 @@ def compare(
 def format_comparison(
     names: tuple[str, str], ms: list[int], differences: dict, protocol: str, metric: str
 ) -> str:
+    """The differences as a markdown table under a line naming the runs; a star marks an
+    interval that excludes 0."""
     digits = 3 if metric == "euler" else 1
-    lines = [
-        f"B - A, {protocol}, {metric}: A = {names[0]}, B = {names[1]}",
-        "| action | " + " | ".join(f"{m} ms" for m in ms) + " |",
-        "|---|" + "---|" * len(ms),
+
+    def cell(mean: float, low: float, high: float) -> str:
+        real = "" if low <= 0 <= high else " *"
+        return f"{mean:+.{digits}f} [{low:+.{digits}f}, {high:+.{digits}f}]{real}"
+
+    rows = [
+        [action, *(cell(mean[i], bounds[0, i], bounds[1, i]) for i in range(len(ms)))]
+        for action, (mean, bounds) in differences.items()
     ]
-    for action, (mean, bounds) in differences.items():
-        cells = []
-        for i in range(len(ms)):
-            real = "" if bounds[0, i] <= 0 <= bounds[1, i] else " *"
-            cells.append(
-                f"{mean[i]:+.{digits}f} [{bounds[0, i]:+.{digits}f}, {bounds[1, i]:+.{digits}f}]"
-                + real
-            )
-        lines.append(f"| {action} | " + " | ".join(cells) + " |")
-    lines.append("* the 95% paired interval excludes 0")
-    return "\n".join(lines)
+    return "\n".join(
+        [
+            f"B - A, {protocol}, {metric}: A = {names[0]}, B = {names[1]}",
+            *markdown_table(["action", *(f"{m} ms" for m in ms)], rows),
+            "* the 95% paired interval excludes 0",
+        ]
+    )
 
 
+@friendly_errors
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_a", type=Path)
@@ -99,7 +104,7 @@ def main(argv: list[str] | None = None) -> None:
     a, b = load(args.run_a), load(args.run_b)
     bootstrap = Bootstrap(resamples=args.resamples, seed=args.seed)
     ms, differences = compare(a, b, args.protocol, args.metric, bootstrap)
-    names = (f"{a['model']} ({args.run_a})", f"{b['model']} ({args.run_b})")
+    names = (f"{a.model} ({args.run_a})", f"{b.model} ({args.run_b})")
     print(format_comparison(names, ms, differences, args.protocol, args.metric))
 
 

@@ -14,6 +14,7 @@ from motionlab.data import load_motion_data
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.results import write_results
 from motionlab.evaluation.runner import evaluate_model
+from motionlab.evaluation.schema import Results
 from motionlab.models import RunningAverage
 from motionlab.reporting.paper import write_report
 
@@ -22,7 +23,9 @@ PROTOCOLS = ("srnn8", "random256", "all")
 
 @pytest.fixture(scope="module")
 def scored(synthetic_folder: Path) -> dict[int, dict]:
-    data = load_motion_data(synthetic_folder, actions=["walking", "eating"], allow_missing=True)
+    data = load_motion_data(
+        synthetic_folder, actions=["walking", "eating"], one_hot=False, allow_missing=True
+    )
     return {
         frames: evaluate_model(
             RunningAverage(frames), data, horizon_ms=400, protocols=PROTOCOLS, stride=25
@@ -51,8 +54,23 @@ def test_every_protocol_is_scored_and_the_first_is_the_top_level(scored) -> None
         )
 
 
+def test_an_evaluation_is_written_key_for_key_in_its_order(scored, tmp_path: Path) -> None:
+    """results.json holds what evaluate_model returned, every object's keys in its order."""
+
+    def keys(value: object) -> list:
+        if isinstance(value, dict):
+            return [(k, keys(v)) for k, v in value.items()]
+        return [keys(v) for v in value] if isinstance(value, list) else []
+
+    results = {**scored[1], "row": None, "trained_on": "all", "step": 0, "checkpoint": None}
+    [written, _] = write_results(results, tmp_path)
+    read = json.loads(written.read_text())
+    assert read == results and keys(read) == keys(results)
+
+
 def test_the_paired_difference_is_the_difference_of_the_means(scored) -> None:
-    ms, differences = compare(scored[1], scored[4], "random256", "euler", Bootstrap())
+    one, four = Results.from_dict(scored[1]), Results.from_dict(scored[4])
+    ms, differences = compare(one, four, "random256", "euler", Bootstrap())
     a, b = scored[1]["protocols"]["random256"], scored[4]["protocols"]["random256"]
     for action in ("walking", "eating"):
         expected = [b["actions"][action][str(m)] - a["actions"][action][str(m)] for m in ms]
@@ -60,7 +78,7 @@ def test_the_paired_difference_is_the_difference_of_the_means(scored) -> None:
         assert np.allclose(mean, expected, atol=1e-5)
         assert np.all(bounds[0] <= mean) and np.all(mean <= bounds[1])
     # a run against itself: no difference, a zero-width interval
-    mean, bounds = compare(scored[1], scored[1], "all", "mm", Bootstrap())[1]["average (2)"]
+    mean, bounds = compare(one, one, "all", "mm", Bootstrap())[1]["average (2)"]
     assert np.allclose(mean, 0) and np.allclose(bounds, 0)
 
 

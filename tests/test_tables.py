@@ -10,7 +10,9 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from hydra_plugins.motionlab_table_sweeper.table_sweeper import table_jobs
+from motionlab.evaluation.schema import Results, read_results
 from motionlab.reference import PAPER_MS, published, table_layout
+from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.paper import build_report, differences_section, write_report
 from motionlab.train import train
 
@@ -127,7 +129,7 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     fake_results(tmp_path / "3", "Residual (SA)", "eating", {"eating": 0.60, "walking": 9.0})
     fake_results(tmp_path / "4", "my study", "walking", {"walking": 0.45})
     markdown, rows = build_report(
-        [json.loads(p.read_text()) for p in sorted(tmp_path.glob("[0-4]/results.json"))]
+        [read_results(p) for p in sorted(tmp_path.glob("[0-4]/results.json"))]
     )
     # a row of our own shows in the tables it has numbers for, and only there
     assert "| my study | 0.45 |" in markdown.split("## Table 1 — walking")[1].split("##")[0]
@@ -163,21 +165,18 @@ def test_far_cells_name_the_papers_own_zero_velocity_when_it_is_off_the_same_way
     cell for that action and horizon only where that cell is off too, and the same way."""
     paper = published()
 
-    def run(row: str, shift: dict[str, float]) -> dict:
-        return {
-            "row": row,
-            "trained_on": "all",
-            "step": 100,
-            "actions": {
-                a: {str(ms): paper[(row, a)][ms] + d for ms in PAPER_MS} for a, d in shift.items()
-            },
+    def run(row: str, shift: dict[str, float]) -> Results:
+        actions = {
+            a: {str(ms): paper[(row, a)][ms] + d for ms in PAPER_MS} for a, d in shift.items()
         }
+        fields = {"row": row, "trained_on": "all", "step": 100, "actions": actions}
+        return Results.from_dict({"model": "m", "ms": list(PAPER_MS), **fields})
 
     # sitting: the printed zero-velocity is 0.3 above ours; posing: printed exactly
     zero = run("Zero-velocity", {"sitting": -0.3, "posing": 0.0})
     trained = run("Residual sup. (MA)", {"sitting": -0.2, "posing": -0.1})
 
-    def far_cells(*runs: dict) -> list[str]:
+    def far_cells(*runs: Results) -> list[str]:
         return differences_section(list(runs), build_report(list(runs))[1])
 
     far = far_cells(zero, trained)
@@ -193,12 +192,15 @@ def test_far_cells_name_the_papers_own_zero_velocity_when_it_is_off_the_same_way
     assert "zero-velocity" not in next(x for x in far if "(MA), sitting" in x)
 
 
-def test_report_command_writes_files(tmp_path: Path) -> None:
+def test_report_command_writes_files(tmp_path: Path, caplog: pytest.LogCaptureFixture) -> None:
     fake_results(tmp_path / "run", "Zero-velocity", "all", {"walking": 0.39, "smoking": 0.26})
     (tmp_path / "broken").mkdir()
     (tmp_path / "broken" / "results.json").write_text("{broken")
     files = write_report(tmp_path)  # the broken file is skipped with a warning, not fatal
-    assert "1 runs." in (tmp_path / "report.md").read_text()
+    assert f"skipping {tmp_path / 'broken' / 'results.json'}: not JSON" in caplog.text
+    report = (tmp_path / "report.md").read_text()
+    assert "1 runs." in report
+    assert "| run | Zero-velocity | all | 0 |" in report  # the runs table names the job
     assert [f.name for f in files] == ["report.md", "report.csv", "figure3.png"]
     assert all(f.stat().st_size > 0 for f in files)
     header = next(csv.reader((tmp_path / "report.csv").open()))
@@ -265,17 +267,26 @@ def test_absent_training_recordings_are_counted_for_the_actions_they_belong_to()
     far cells name them."""
     paper = published()
 
-    def run(action: str, missing: list[str]) -> dict:
+    def run(action: str, missing: list[str]) -> Results:
         values = {str(ms): paper[("Residual (SA)", action)][ms] + 0.3 for ms in PAPER_MS}
-        return {
-            "row": "Residual (SA)",
-            "trained_on": action,
-            "step": 100,
-            "actions": {action: values},
-            "missing_recordings": missing,
-        }
+        return Results.from_dict(
+            {
+                "model": "m",
+                "ms": list(PAPER_MS),
+                "row": "Residual (SA)",
+                "trained_on": action,
+                "step": 100,
+                "actions": {action: values},
+                "missing_recordings": missing,
+            }
+        )
 
     runs = [run("smoking", ["S7/smoking_1.txt", "S9/smoking_2.txt"]), run("eating", [])]
     far = differences_section(runs, build_report(runs)[1])
     assert "trained without 2 absent training recordings" in next(x for x in far if "smoking" in x)
     assert "absent" not in next(x for x in far if "Residual (SA), eating" in x)
+
+
+def test_a_markdown_table_is_a_header_a_rule_and_a_line_per_row() -> None:
+    lines = markdown_table(["row", "80 ms"], [["ERD", "0.93"], ["SRNN", "0.81"]])
+    assert lines == ["| row | 80 ms |", "|---|---|", "| ERD | 0.93 |", "| SRNN | 0.81 |"]

@@ -1,18 +1,18 @@
-"""Printing and saving evaluation results (``results.json``, ``results.csv``)."""
+"""Printing and saving evaluation results: ``results.json`` (its layout in
+:mod:`motionlab.evaluation.schema`), ``results.csv`` and the terminal's tables."""
 
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 from typing import Any
 
-from motionlab.evaluation.protocol import METRICS
+from motionlab.evaluation.schema import ProtocolScores, Results
 
-#: Paper rows of runs made without an experiment preset (e.g. ``motionlab.evaluate``).
 #: Beside results.json, a training run's in-training evaluation (step, action, ms, error).
 VALIDATION_FILE = "validation.csv"
 
+#: Paper rows of runs made without an experiment preset (e.g. ``motionlab.evaluate``).
 ROW_OF_MODEL = {
     "zero_velocity": "Zero-velocity",
     "running_average_2": "Running avg. 2",
@@ -20,16 +20,16 @@ ROW_OF_MODEL = {
 }
 
 
-def paper_row(results: dict[str, Any]) -> str:
+def paper_row(results: Results) -> str:
     """The table row a results file belongs to: its own ``row``, a baseline's paper row,
     or else the model's name."""
-    return results.get("row") or ROW_OF_MODEL.get(results["model"], results["model"])
+    return results.row or ROW_OF_MODEL.get(results.model, results.model)
 
 
-def counts_for(results: dict[str, Any], action: str) -> bool:
+def counts_for(results: Results, action: str) -> bool:
     """Whether a run's numbers for ``action`` belong in the tables: a single-action model
     counts only for the action it was trained on."""
-    trained_on = results.get("trained_on", "all")
+    trained_on = "all" if results.trained_on is None else results.trained_on
     return not isinstance(trained_on, str) or trained_on in ("all", action)
 
 
@@ -37,108 +37,97 @@ def counts_for(results: dict[str, Any], action: str) -> bool:
 SHOWN = {"euler": ("Euler-angle error", "5.2f"), "mm": ("3D joint position error (mm)", "5.1f")}
 
 
-def format_tables(results: dict[str, Any]) -> str:
+def format_tables(results: Results) -> str:
     """Every protocol's tables (every metric's, one after the other)."""
     return "\n\n".join(
-        format_table({**results, **scored}, metric)
-        for scored in protocol_views(results)
-        for metric, suffix in METRICS.items()
-        if "actions" + suffix in scored
+        format_table(results, name, metric)
+        for name, scores in results.protocols.items()
+        for metric in scores.scored_metrics()
     )
 
 
-def protocol_views(results: dict[str, Any]) -> list[dict[str, Any]]:
-    """Each protocol's part of a results file; a file from before protocols were added
-    holds one, the official protocol's, at its top level."""
-    return list(results.get("protocols", {}).values()) or [results]
+def protocol_name(name: str, scores: ProtocolScores) -> str:
+    """The name the protocol's description gives it (the key under ``protocols`` where
+    the description is absent)."""
+    return (scores.protocol or {}).get("name", name)
 
 
-def compact_json(value: Any, indent: int = 2, depth: int = 0) -> str:
-    """JSON with objects indented and lists of numbers (or of lists of numbers, e.g.
-    each window's errors) on one line each: readable, and a tenth of ``indent=2``'s size."""
-    pad, inner = " " * indent * depth, " " * indent * (depth + 1)
-    if isinstance(value, dict) and value:
-        items = [
-            f"{inner}{json.dumps(str(k))}: {compact_json(v, indent, depth + 1)}"
-            for k, v in value.items()
-        ]
-        return "{\n" + ",\n".join(items) + "\n" + pad + "}"
-    if isinstance(value, list) and value and not _numeric(value):
-        items = [f"{inner}{compact_json(v, indent, depth + 1)}" for v in value]
-        return "[\n" + ",\n".join(items) + "\n" + pad + "]"
-    return json.dumps(value, separators=(", ", ": "))
-
-
-def _numeric(values: list) -> bool:
-    return all(isinstance(v, (int, float)) or (isinstance(v, list) and _numeric(v)) for v in values)
-
-
-def format_table(results: dict[str, Any], metric: str = "euler") -> str:
-    """Actions x milliseconds, then the average; missing actions say so in their row."""
-    suffix, (title, number) = METRICS[metric], SHOWN[metric]
-    ms = results["ms"]
-    rows = results["actions" + suffix]
-    width = max([len(a) for a in [*rows, *results["missing_actions"], "average (15)"]])
+def format_table(results: Results, protocol: str, metric: str = "euler") -> str:
+    """Actions x milliseconds under ``protocol``, then the average; missing actions say
+    so in their row."""
+    scores, (title, number) = results.protocols[protocol], SHOWN[metric]
+    ms, rows, missing = results.ms, scores.actions_of(metric) or {}, results.missing_actions or []
+    width = max([len(a) for a in [*rows, *missing, "average (15)"]])
     header = f"{'ms':<{width}} | " + " | ".join(f"{m:>5}" for m in ms)
-    windows = results["protocol"].get("windows")
+    windows = (scores.protocol or {}).get("windows")
     count = f", {sum(windows.values())} windows" if isinstance(windows, dict) else ""
     lines = [
-        f"{results['model']}: {title} ({results['protocol']['name']}{count})",
+        f"{results.model}: {title} ({protocol_name(protocol, scores)}{count})",
         header,
         "-" * len(header),
     ]
     for action, values in rows.items():
         lines.append(f"{action:<{width}} | " + " | ".join(f"{values[str(m)]:{number}}" for m in ms))
-    for action in results["missing_actions"]:
+    for action in missing:
         lines.append(
             f"{action:<{width}} | "
             + " | ".join(f"{'-':>5}" for _ in ms)
             + "   (no test recordings)"
         )
     lines.append("-" * len(header))
-    average = results["average" + suffix]
+    average = scores.average_of(metric)
     if average:
-        label = f"average ({len(rows)})" if results["missing_actions"] else "average"
+        label = f"average ({len(rows)})" if missing else "average"
         lines.append(f"{label:<{width}} | " + " | ".join(f"{average[str(m)]:{number}}" for m in ms))
     return "\n".join(lines)
 
 
-def write_results(results: dict[str, Any], folder: str | Path) -> list[Path]:
+def as_results(results: Results | dict[str, Any]) -> Results:
+    """What the commands hand over (the dict an evaluation returns) as :class:`Results`."""
+    return results if isinstance(results, Results) else Results.from_dict(results)
+
+
+def write_results(results: Results | dict[str, Any], folder: str | Path) -> list[Path]:
     """Write ``results.json`` and ``results.csv`` (per metric: each action, then the average)."""
+    results = as_results(results)
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    json_file = folder / "results.json"
-    json_file.write_text(compact_json(results) + "\n")
+    json_file = results.write(folder / "results.json")
     csv_file = folder / "results.csv"
-    ms = results["ms"]
     with csv_file.open("w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["model", "protocol", "metric", "action", "bound", *ms])
-        for scored in protocol_views(results):
-            protocol = scored["protocol"]["name"]
-            for metric, suffix in METRICS.items():
-                if "actions" + suffix not in scored:
-                    continue
-                intervals = scored.get("intervals", {}).get(metric, {})
-                rows = {**scored["actions" + suffix]}
-                if scored["average" + suffix]:
-                    rows["average"] = scored["average" + suffix]
-                for action, values in rows.items():
-                    lead = [results["model"], protocol, metric, action]
-                    writer.writerow([*lead, "mean", *(f"{values[str(m)]:.6f}" for m in ms)])
-                    for i, bound in enumerate(("low", "high")):
-                        if action in intervals:
-                            cells = (f"{intervals[action][str(m)][i]:.6f}" for m in ms)
-                            writer.writerow([*lead, bound, *cells])
-                for action in results["missing_actions"]:
-                    writer.writerow(
-                        [results["model"], protocol, metric, action, "mean", *([""] * len(ms))]
-                    )
+        csv.writer(handle).writerows(csv_rows(results))
     return [json_file, csv_file]
 
 
-def print_and_write(results: dict[str, Any], folder: str | Path, quiet: bool = False) -> list[Path]:
+def csv_rows(results: Results) -> list[list[str]]:
+    """results.csv: a header, then per protocol and metric each action's mean and bounds
+    at every reported ms (the average after the actions, the missing actions empty)."""
+    ms, model = results.ms, results.model
+    rows: list[list[Any]] = [["model", "protocol", "metric", "action", "bound", *ms]]
+    for name, scores in results.protocols.items():
+        protocol = protocol_name(name, scores)
+        for metric in scores.scored_metrics():
+            intervals = (scores.intervals or {}).get(metric, {})
+            means = {**(scores.actions_of(metric) or {})}
+            if average := scores.average_of(metric):
+                means["average"] = average
+            for action, values in means.items():
+                lead = [model, protocol, metric, action]
+                rows.append([*lead, "mean", *(f"{values[str(m)]:.6f}" for m in ms)])
+                if action in intervals:
+                    for i, bound in enumerate(("low", "high")):
+                        cells = (f"{intervals[action][str(m)][i]:.6f}" for m in ms)
+                        rows.append([*lead, bound, *cells])
+            for action in results.missing_actions or []:
+                rows.append([model, protocol, metric, action, "mean", *([""] * len(ms))])
+    return rows
+
+
+def print_and_write(
+    results: Results | dict[str, Any], folder: str | Path, quiet: bool = False
+) -> list[Path]:
     """What every command ends with: the tables on the terminal, the files in its run folder."""
+    results = as_results(results)
     if not quiet:
         print(format_tables(results))
     files = write_results(results, folder)

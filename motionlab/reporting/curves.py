@@ -10,6 +10,8 @@ from pathlib import Path
 
 from motionlab.evaluation.results import VALIDATION_FILE as FILE
 from motionlab.evaluation.results import counts_for, paper_row
+from motionlab.evaluation.schema import Results
+from motionlab.reporting.markdown import markdown_table
 
 
 def read_curves(path: Path) -> dict[str, dict[int, dict[int, float]]]:
@@ -26,12 +28,14 @@ def read_curves(path: Path) -> dict[str, dict[int, dict[int, float]]]:
 SHOWN_MS = (80, 400, 1000)
 
 
-def counted_curves(runs: list[dict]) -> Iterator[tuple[str, str, dict[int, dict[int, float]]]]:
-    """(row, action, ms -> step -> error) for each run that kept a ``validation.csv``, for
-    the actions its numbers count for (a single-action run: its own action only)."""
-
+def counted_curves(
+    runs: list[Results],
+) -> Iterator[tuple[str, str, dict[int, dict[int, float]]]]:
+    """(row, action, ms -> step -> error) for each run that kept a ``validation.csv`` beside
+    its results file, for the actions its numbers count for (a single-action run: its own
+    action only)."""
     for results in runs:
-        path = Path(results["_file"]).with_name(FILE) if "_file" in results else None
+        path = results.file.with_name(FILE) if results.file is not None else None
         if path is None or not path.is_file():
             continue
         for action, by_ms in read_curves(path).items():
@@ -39,7 +43,7 @@ def counted_curves(runs: list[dict]) -> Iterator[tuple[str, str, dict[int, dict[
                 yield paper_row(results), action, by_ms
 
 
-def row_curves(runs: list[dict]) -> dict[str, dict[int, dict[int, float]]]:
+def row_curves(runs: list[Results]) -> dict[str, dict[int, dict[int, float]]]:
     """Paper row -> ms -> step -> error averaged over the row's counted actions, for the
     runs that kept a ``validation.csv``; steps that not every action reached are left out."""
     gathered: dict[tuple[str, int, int], list[float]] = defaultdict(list)
@@ -56,7 +60,7 @@ def row_curves(runs: list[dict]) -> dict[str, dict[int, dict[int, float]]]:
     return curves
 
 
-def late_swing(runs: list[dict]) -> dict[tuple[str, str, int], tuple[float, float, int]]:
+def late_swing(runs: list[Results]) -> dict[tuple[str, str, int], tuple[float, float, int]]:
     """(row, action, ms) -> the lowest and highest in-training error over the second half
     of training, and the step that half starts at. A final checkpoint's distance from a
     published cell means little when the run's own checkpoints swing across that cell."""
@@ -76,22 +80,21 @@ def curves_section(curves: dict[str, dict[int, dict[int, float]]], figure: str |
     if not curves:
         return []
     steps = sorted({s for by_ms in curves.values() for by_step in by_ms.values() for s in by_step})
+    header = ["row", "ms", *(f"{s // 1000}k" if s % 1000 == 0 else str(s) for s in steps)]
+    rows = [
+        [row, str(ms), *(f"{by_ms[ms][s]:.2f}" if s in by_ms[ms] else "—" for s in steps)]
+        for row, by_ms in curves.items()
+        for ms in sorted(by_ms)
+    ]
     lines = [
         "## During training",
         "",
         "Euler-angle error on the protocol's windows, averaged over each row's actions, by "
         "training step (from each run's `validation.csv`).",
         "",
-        "| row | ms | "
-        + " | ".join(f"{s // 1000}k" if s % 1000 == 0 else str(s) for s in steps)
-        + " |",
-        "|" + "---|" * (len(steps) + 2),
+        *markdown_table(header, rows),
+        "",
     ]
-    for row, by_ms in curves.items():
-        for ms in sorted(by_ms):
-            cells = [f"{by_ms[ms][s]:.2f}" if s in by_ms[ms] else "—" for s in steps]
-            lines.append(f"| {row} | {ms} | " + " | ".join(cells) + " |")
-    lines.append("")
     if figure:
         lines += [f"![Error by training step]({figure})", ""]
     return lines

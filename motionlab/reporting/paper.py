@@ -9,21 +9,21 @@ evaluated) shows as missing, never dropped.
 from __future__ import annotations
 
 import csv
-import json
 import logging
 import os
 import statistics
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.results import counts_for, paper_row
+from motionlab.evaluation.schema import Results, ResultsError, read_results
 from motionlab.reference import PAPER_MS, published, table_layout
 from motionlab.reporting.curves import curves_section, late_swing, row_curves
 from motionlab.reporting.figures import plot_error_curves, plot_training_curves
+from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.protocols import plot_protocol_averages, protocol_sections
 
 log = logging.getLogger(__name__)
@@ -51,34 +51,46 @@ class Cell:
         return len(self.values.get(ms, []))
 
 
-def find_results(folder: Path) -> list[dict[str, Any]]:
-    """Every readable results.json below ``folder`` (a broken one is skipped, with a warning)."""
-    found = []
+def find_results(folder: Path) -> list[Results]:
+    """Every readable results.json below ``folder``. An unreadable one is skipped with a
+    warning beside readable ones; with none readable, the first is the error (a report of
+    nothing would hide it)."""
+    found: list[Results] = []
+    broken: list[ResultsError] = []
     for file in sorted(folder.rglob("results.json")):
         try:
-            results = json.loads(file.read_text())
-        except (OSError, json.JSONDecodeError) as err:
-            log.warning("skipping %s: %s", file, err)
-            continue
-        results["_file"] = str(file)
-        results["_job"] = str(file.parent.relative_to(folder)) if file.parent != folder else "."
-        found.append(results)
+            found.append(read_results(file))
+        except ResultsError as err:
+            broken.append(err)
+    if broken and not found:
+        others = f" (and {len(broken) - 1} more results.json like it)" if len(broken) > 1 else ""
+        raise ResultsError(f"{broken[0]}{others}")
+    for err in broken:
+        log.warning("skipping %s", err)
     return found
 
 
-def gather(runs: list[dict[str, Any]]) -> dict[tuple[str, str], Cell]:
+def job_of(results: Results, folder: Path) -> str:
+    """The run's folder below ``folder`` (its job's name in a sweep); "." for ``folder``."""
+    if results.file is None:
+        return ""
+    parent = results.file.parent
+    return str(parent.relative_to(folder)) if parent != folder else "."
+
+
+def gather(runs: list[Results]) -> dict[tuple[str, str], Cell]:
     """Group per-action errors by (row, action); a single-action run counts only for its own."""
     cells: dict[tuple[str, str], Cell] = defaultdict(Cell)
     for results in runs:
-        row = paper_row(results)
-        for action, values in results["actions"].items():
+        row, curves = paper_row(results), results.per_frame or {}
+        for action, values in results.first.actions.items():
             if not counts_for(results, action):
                 continue
             cell = cells[(row, action)]
             for ms, value in values.items():
                 cell.values[int(ms)].append(float(value))
-            if action in results.get("per_frame", {}):
-                cell.curves.append(results["per_frame"][action])
+            if action in curves:
+                cell.curves.append(curves[action])
     return cells
 
 
@@ -120,7 +132,7 @@ def _fmt(cell: Cell | None, ms: int) -> str:
     return f"{cell.mean(ms):.2f}" + (f" ± {std:.2f}" if std is not None else "")
 
 
-def build_report(runs: list[dict[str, Any]]) -> tuple[str, list[list[str]]]:
+def build_report(runs: list[Results]) -> tuple[str, list[list[str]]]:
     """The markdown report and the CSV rows (long format)."""
     cells = gather(runs)
     return _tables(cells, len(runs))
@@ -148,20 +160,20 @@ class Evidence:
     swing: dict[tuple[str, str, int], tuple[float, float, int]]
 
     @classmethod
-    def of(cls, runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> Evidence:
+    def of(cls, runs: list[Results], csv_rows: list[list[str]]) -> Evidence:
         steps: dict[str, set[int]] = defaultdict(set)
         absent_training: dict[tuple[str, str], int] = {}
         for results in runs:
-            if not results.get("step"):  # a baseline: no training to fall short
+            if not results.step:  # a baseline: no training to fall short
                 continue
             row = paper_row(results)
-            steps[row].add(int(results["step"]))
-            absent = [
-                r for r in results.get("missing_recordings", []) if f"S{TEST_SUBJECT}/" not in r
-            ]
+            steps[row].add(results.step)
+            missing = results.missing_recordings or []
+            absent = [r for r in missing if f"S{TEST_SUBJECT}/" not in r]
             if not absent:
                 continue
-            for action in [a for a in results["actions"] if counts_for(results, a)] + ["average"]:
+            counted = [a for a in results.first.actions if counts_for(results, a)]
+            for action in [*counted, "average"]:
                 key = (row, action)
                 absent_training[key] = max(absent_training.get(key, 0), len(absent))
         return cls(steps, absent_training, _zero_velocity_differences(csv_rows), late_swing(runs))
@@ -209,7 +221,7 @@ class Evidence:
         return causes
 
 
-def differences_section(runs: list[dict[str, Any]], csv_rows: list[list[str]]) -> list[str]:
+def differences_section(runs: list[Results], csv_rows: list[list[str]]) -> list[str]:
     """Every cell further than ``NOTABLE`` from the paper, with what the runs show about
     it (:class:`Evidence`): fewer steps than the paper's, absent training recordings, the
     paper's own zero-velocity cell off the same way, the paper's value crossed during
@@ -264,27 +276,28 @@ def _zero_velocity_differences(csv_rows: list[list[str]]) -> dict[tuple[str, str
     }
 
 
-def runs_section(runs: list[dict[str, Any]]) -> list[str]:
-    """How each run was made: job, row, steps, precision, device, commit, wall time."""
+def runs_section(runs: list[Results], folder: Path) -> list[str]:
+    """How each run was made: job (below ``folder``), row, steps, precision, device,
+    commit, wall time."""
     header = ["job", "row", "trained on", "seed", "steps", "precision", "device", "commit", "min"]
-    lines = ["## Runs", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    for results in runs:
-        made = results.get("provenance", {})
-        commit = (made.get("commit") or "")[:7] + ("+dirty" if made.get("dirty") else "")
-        trained_on = results.get("trained_on", "all")
-        cells = [
-            results.get("_job", ""),
-            paper_row(results),
-            trained_on if isinstance(trained_on, str) else ", ".join(trained_on),
-            str(results.get("seed", "")),
-            str(results.get("step", "")),
-            str(made.get("precision") or ""),
-            str(made.get("device", "")),
-            commit,
-            f"{made['wall_s'] / 60:.1f}" if "wall_s" in made else "",
-        ]
-        lines.append("| " + " | ".join(cells) + " |")
-    return [*lines, ""]
+    return ["## Runs", "", *markdown_table(header, (_run_cells(r, folder) for r in runs)), ""]
+
+
+def _run_cells(results: Results, folder: Path) -> list[str]:
+    made = results.provenance or {}
+    commit = (made.get("commit") or "")[:7] + ("+dirty" if made.get("dirty") else "")
+    trained_on = "all" if results.trained_on is None else results.trained_on
+    return [
+        job_of(results, folder),
+        paper_row(results),
+        trained_on if isinstance(trained_on, str) else ", ".join(trained_on),
+        "" if results.seed is None else str(results.seed),
+        "" if results.step is None else str(results.step),
+        str(made.get("precision") or ""),
+        str(made.get("device", "")),
+        commit,
+        f"{made['wall_s'] / 60:.1f}" if "wall_s" in made else "",
+    ]
 
 
 def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[list[str]]]:
@@ -314,7 +327,7 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
                 *(f"paper {m}" for m in PAPER_MS),
                 *(f"diff {m}" for m in PAPER_MS),
             ]
-            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            shown = []
             for row in [*rows, *extra]:
                 if action == "average":
                     ours, have = average_cell(cells, row, ACTIONS)
@@ -342,14 +355,8 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
                         ]
                     )
                 published_cells = [f"{theirs[ms]:.2f}" if theirs else MISSING for ms in PAPER_MS]
-                lines.append(
-                    "| "
-                    + " | ".join(
-                        [label, *(_fmt(ours, m) for m in PAPER_MS), *published_cells, *diffs]
-                    )
-                    + " |"
-                )
-            lines.append("")
+                shown.append([label, *(_fmt(ours, m) for m in PAPER_MS), *published_cells, *diffs])
+            lines += [*markdown_table(header, shown), ""]
         if table == "Table 2":
             lines += [
                 "Average: a row with numbers for fewer than all 15 actions is set beside "
@@ -427,7 +434,7 @@ def write_report(
         *protocol_lines,
         *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
         *curves_section(training, link(training_figure) if training_figure else None),
-        *runs_section(runs),
+        *runs_section(runs, folder),
     ]
     markdown = markdown.rstrip("\n") + "\n\n" + "\n".join(extra)
     print(markdown)

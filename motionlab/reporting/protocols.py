@@ -1,9 +1,8 @@
 """The report's protocol sections: every protocol's tables with bootstrap intervals, and
 whether the ranking of the rows holds from one protocol to the next.
 
-Read from each run's per-window errors: a results file lists them per protocol (under
-``protocols``); a file written before protocols were added holds the official protocol's
-at its top level.
+Read from each run's per-window errors, which a results file lists per protocol
+(:class:`motionlab.evaluation.schema.ProtocolScores`).
 """
 
 from __future__ import annotations
@@ -13,7 +12,6 @@ from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -24,8 +22,10 @@ from motionlab.evaluation.intervals import (
     mean_interval,
     seeds_interval,
 )
-from motionlab.evaluation.protocol import METRICS, frame_of_ms
+from motionlab.evaluation.protocol import METRICS
 from motionlab.evaluation.results import counts_for, paper_row
+from motionlab.evaluation.schema import Results
+from motionlab.reporting.markdown import markdown_table
 
 log = logging.getLogger(__name__)
 
@@ -55,37 +55,23 @@ class ProtocolCell:
         return np.mean(self.per_seed, axis=0)
 
 
-def per_window_views(results: dict[str, Any]) -> dict[str, dict[str, dict[str, np.ndarray]]]:
-    """{protocol: {metric: {action: (windows, ms)}}} of one results file."""
-    ms = [int(m) for m in results["ms"]]
+def per_window_views(results: Results) -> dict[str, dict[str, dict[str, np.ndarray]]]:
+    """{protocol: {metric: {action: (windows, ms)}}} of one results file, for the protocols
+    and metrics it kept per-window errors of."""
     views: dict[str, dict[str, dict[str, np.ndarray]]] = {}
-    for name, scored in results.get("protocols", {}).items():
-        views[name] = {
-            metric: {a: np.asarray(v, dtype=float) for a, v in scored[f"per_window{s}"].items()}
-            for metric, s in METRICS.items()
-            if f"per_window{s}" in scored
-        }
-    if not views and "per_window" in results:  # the official protocol, full curves
-        columns = [frame_of_ms(m) for m in ms]
-        views["srnn8"] = {
-            metric: {
-                a: np.asarray(v, dtype=float)[:, columns]
-                for a, v in results[f"per_window{s}"].items()
-            }
-            for metric, s in METRICS.items()
-            if f"per_window{s}" in results
-        }
+    for name, scores in results.protocols.items():
+        metrics = {m: errors for m in METRICS if (errors := scores.window_errors(m)) is not None}
+        if metrics:
+            views[name] = metrics
     return views
 
 
-def gather_protocols(
-    runs: Sequence[dict[str, Any]],
-) -> dict[tuple[str, str, str, str], ProtocolCell]:
+def gather_protocols(runs: Sequence[Results]) -> dict[tuple[str, str, str, str], ProtocolCell]:
     """{(protocol, metric, row, action): cell} over every run that kept per-window errors;
     a single-action run counts only for its own action."""
     cells: dict[tuple[str, str, str, str], ProtocolCell] = {}
     for results in runs:
-        ms = [int(m) for m in results["ms"]]
+        ms = list(results.ms)
         row = paper_row(results)
         for protocol, metrics in per_window_views(results).items():
             for metric, actions in metrics.items():
@@ -98,7 +84,7 @@ def gather_protocols(
                         log.warning(  # another horizon or stride: not the same windows
                             "%s: %s %s %s was scored on other windows than the runs before "
                             "it; left out of the protocol tables",
-                            results.get("_file", "a run"),
+                            results.file or "a run",
                             protocol,
                             row,
                             action,
@@ -129,7 +115,7 @@ def averages(
 
 
 def protocol_sections(
-    runs: Sequence[dict[str, Any]], bootstrap: Bootstrap
+    runs: Sequence[Results], bootstrap: Bootstrap
 ) -> tuple[list[str], list[list[str]], dict]:
     """Markdown lines, CSV rows (protocol, metric, row, action, ms, mean, low, high) and the
     averages (for the figure) of every protocol present in ``runs``."""
@@ -158,7 +144,7 @@ def protocol_sections(
             unit = "Euler-angle error" if metric == "euler" else "3D joint error (mm), average"
             lines += [f"### {protocol}: {unit}", ""]
             header = ["row", "action", *(f"{m} ms" for m in ms)]
-            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            shown_rows = []
             # per action for the paper's metric; the 3D error's average only
             for action in [*actions, "average"] if metric == "euler" else ["average"]:
                 for row in rows:
@@ -174,14 +160,14 @@ def protocol_sections(
                         mean, bounds = cell.mean(), cell.interval(bootstrap)
                         label, runs_count = action, str(len(cell.per_seed))
                     shown = [_fmt(mean[i], bounds[:, i], digits) for i in range(len(ms))]
-                    lines.append("| " + " | ".join([row, label, *shown]) + " |")
+                    shown_rows.append([row, label, *shown])
                     for i, m in enumerate(ms):
                         csv_rows.append(
                             [protocol, metric, row, label, str(m)]
                             + [f"{mean[i]:.4f}", f"{bounds[0, i]:.4f}", f"{bounds[1, i]:.4f}"]
                             + [runs_count]
                         )
-            lines.append("")
+            lines += [*markdown_table(header, shown_rows), ""]
     lines += ranking_section(average, protocols)
     return lines, csv_rows, average
 
