@@ -15,7 +15,7 @@ from typing import Any
 
 import torch
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 def git_commit(folder: Path = REPO) -> dict[str, Any]:
