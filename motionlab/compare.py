@@ -18,7 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from motionlab.config.friendly import friendly_errors
+from motionlab.data.protocols import OFFICIAL, PROTOCOLS
 from motionlab.evaluation.intervals import Bootstrap, average_interval, paired_difference
+from motionlab.evaluation.protocol import METRIC_REGISTRY
 from motionlab.evaluation.schema import Results, ResultsError, read_results
 from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.protocols import per_window_views
@@ -72,7 +74,7 @@ def format_comparison(
 ) -> str:
     """The differences as a markdown table under a line naming the runs; a star marks an
     interval that excludes 0."""
-    digits = 3 if metric == "euler" else 1
+    digits = METRIC_REGISTRY[metric].digits + 1
 
     def cell(mean: float, low: float, high: float) -> str:
         real = "" if low <= 0 <= high else " *"
@@ -96,8 +98,8 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_a", type=Path)
     parser.add_argument("run_b", type=Path)
-    parser.add_argument("--protocol", default="srnn8")
-    parser.add_argument("--metric", default="euler", choices=["euler", "mm"])
+    parser.add_argument("--protocol", default=OFFICIAL.name, choices=PROTOCOLS)
+    parser.add_argument("--metric", default="euler", choices=list(METRIC_REGISTRY))
     parser.add_argument("--resamples", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)

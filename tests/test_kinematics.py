@@ -1,4 +1,4 @@
-"""Forward kinematics, the 3D error, and the pictures."""
+"""Forward kinematics, the 3D errors (the field's MPJPE, the 22-joint mean), the pictures."""
 
 from __future__ import annotations
 
@@ -13,7 +13,12 @@ from PIL import Image
 from motionlab.data.skeleton import MOVING_JOINTS, OFFSETS, PARENTS
 from motionlab.drawing.poses import save_animation, save_strip
 from motionlab.evaluation.angles import euler_to_rotmat, expmap_to_rotmat, poses_to_euler
-from motionlab.evaluation.kinematics import euler_positions, expmap_positions, position_error
+from motionlab.evaluation.kinematics import (
+    euler_positions,
+    expmap_positions,
+    field_mpjpe,
+    position_error,
+)
 
 
 def rest_positions() -> np.ndarray:
@@ -89,6 +94,35 @@ def test_position_error_counts_the_22_moving_joints() -> None:
         ..., list(MOVING_JOINTS)
     ]
     assert torch.allclose(error, direct.mean(-1))
+
+
+def test_joints_said_to_sit_on_others_do_in_the_skeleton() -> None:
+    """Forward kinematics puts 16, 24 on 13, 20 on 19, 23 on 22, 28 on 27, 31 on 30,
+    whatever the pose: which is why copying a prediction onto them is exact."""
+    positions = expmap_positions(torch.randn(20, 99, dtype=torch.float64))
+    for sitting, under in ((16, 13), (24, 13), (20, 19), (23, 22), (28, 27), (31, 30)):
+        assert torch.allclose(positions[:, sitting], positions[:, under], atol=1e-9)
+
+
+def test_mpjpe_of_one_joint_off_counts_it_and_the_joints_on_it_over_32() -> None:
+    """The field's procedure by hand: joint 13 off by (3, 4, 0) mm moves 16 and 24 with
+    it (they sit on 13): 3 of 32 joints at 5 mm."""
+    truth = expmap_positions(torch.randn(2, 7, 99, dtype=torch.float64))
+    predicted = truth[..., list(MOVING_JOINTS), :].clone()
+    predicted[..., MOVING_JOINTS.index(13), :] += torch.tensor([3.0, 4.0, 0.0], dtype=torch.float64)
+    assert torch.allclose(
+        field_mpjpe(predicted, truth), torch.full((2, 7), 15 / 32, dtype=torch.float64)
+    )
+
+
+def test_mpjpe_of_a_pose_forecast_is_the_mean_over_all_32_joints() -> None:
+    """For forecasts made by forward kinematics (every exp-map or Euler model), the field's
+    copy of predicted joints equals the forecast's own 32 joints."""
+    generator = torch.Generator().manual_seed(0)
+    truth = expmap_positions(torch.randn(3, 5, 99, dtype=torch.float64, generator=generator))
+    forecast = expmap_positions(torch.randn(3, 5, 99, dtype=torch.float64, generator=generator))
+    every_joint = (forecast - truth).norm(dim=-1).mean(-1)
+    assert torch.allclose(field_mpjpe(forecast[..., list(MOVING_JOINTS), :], truth), every_joint)
 
 
 def test_pictures_are_written_with_every_frame(tmp_path: Path) -> None:

@@ -7,9 +7,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
+import torch
 
 from motionlab.data import load_motion_data
+from motionlab.data.h36m import SequenceId
+from motionlab.data.release import load_recordings
+from motionlab.evaluation.kinematics import expmap_positions
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.models import RunningAverage
 from motionlab.reference import PAPER_MS, published
@@ -54,3 +59,42 @@ def test_baselines_reproduce_table1(data, frames: int, row: str, action: str) ->
     ours = [round(results["actions"][action][str(ms)], 2) for ms in PAPER_MS]
     paper = [published()[(row, action)][ms] for ms in PAPER_MS]
     assert ours == paper
+
+
+def field_zero_velocity_mpjpe(real_data: Path, action: str) -> np.ndarray:
+    """Zero-velocity's MPJPE on ``random256``, transcribed from later work's test code on
+    the raw release (no standardisation, no Euler angles): the global triplets zeroed,
+    forward kinematics of the exp-maps, 25 fps after it; the 22 predicted joints written
+    into the truth's 32, the joints on others copied, the 32-joint mean per frame."""
+    test = [SequenceId(5, action, k) for k in (1, 2)]
+    raw = load_recordings(real_data, test).sequences
+    joints = {}
+    for sequence in test:
+        poses = torch.from_numpy(raw[sequence].astype(np.float64))
+        poses[:, :6] = 0
+        joints[sequence.subaction] = expmap_positions(poses, zero_global=False)[::2]
+    rng = np.random.RandomState(1234567890)
+    errors = []
+    for _ in range(128):
+        for subaction in (1, 2):
+            track = joints[subaction]
+            start = rng.randint(16, len(track) - 150)
+            truth = track[start + 50 : start + 75]
+            predicted = truth.clone()
+            predicted[:, PREDICTED] = track[start + 49, PREDICTED]  # the last observed pose
+            predicted[:, [16, 20, 23, 24, 28, 31]] = predicted[:, [13, 19, 22, 13, 27, 30]]
+            errors.append((predicted - truth).norm(dim=-1).mean(dim=-1).numpy())
+    return np.mean(errors, axis=0)
+
+
+PREDICTED = [2, 3, 4, 5, 7, 8, 9, 10, 12, 13, 14, 15, 17, 18, 19, 21, 22, 25, 26, 27, 29, 30]
+
+
+@pytest.mark.parametrize("action", ["walking", "phoning"])
+def test_zero_velocity_mpjpe_is_the_fields_on_its_windows(data, real_data: Path, action):
+    """The MPJPE the protocol reports equals the field's procedure run on the raw files."""
+    results = evaluate_model(RunningAverage(1), data, horizon_ms=1000, protocols=["random256"])
+    ours = results["protocols"]["random256"]["actions_mpjpe"][action]
+    theirs = field_zero_velocity_mpjpe(real_data, action)
+    for ms, value in ours.items():
+        assert value == pytest.approx(theirs[int(ms) // 40 - 1], abs=1e-3), ms

@@ -77,9 +77,12 @@ OFFSETS: tuple[tuple[float, float, float], ...] = (
     (0.0, 0.0, 0.0),
 )
 
-#: Joints counted by the 3D error: the 22 that move once global motion is removed.
-#: Left out: 0, 1, 6, 11 (root, hips, spine base: fixed) and 16, 20, 23, 24, 28, 31
-#: (each sits exactly on another joint).
+#: Joints that do not move once global motion is removed: root, hips, spine base.
+FIXED_JOINTS: tuple[int, ...] = (0, 1, 6, 11)
+#: Joints that sit exactly on another joint (zero offset, or the same offset from the same
+#: parent), and the joint each sits on.
+SITS_ON: dict[int, int] = {16: 13, 20: 19, 23: 22, 24: 13, 28: 27, 31: 30}
+#: The 22 joints that move once global motion is removed: the ones 3D models predict.
 MOVING_JOINTS: tuple[int, ...] = tuple(
-    j for j in range(32) if j not in (0, 1, 6, 11, 16, 20, 23, 24, 28, 31)
+    j for j in range(32) if j not in FIXED_JOINTS and j not in SITS_ON
 )

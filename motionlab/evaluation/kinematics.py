@@ -10,7 +10,7 @@ from __future__ import annotations
 import torch
 
 from motionlab.data.h36m import GLOBAL_COLUMNS
-from motionlab.data.skeleton import MOVING_JOINTS, OFFSETS, PARENTS
+from motionlab.data.skeleton import MOVING_JOINTS, OFFSETS, PARENTS, SITS_ON
 from motionlab.evaluation.angles import euler_to_rotmat, expmap_to_rotmat
 
 
@@ -53,13 +53,32 @@ def euler_positions(poses: torch.Tensor, zero_global: bool = True) -> torch.Tens
     return positions_from_rotations(euler_to_rotmat(joints), poses[..., :3])
 
 
-def position_error(predicted: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
-    """Mean per-joint position error (mm) over the 22 moving joints: (B, T, 99) x2 -> (B, T).
-
-    Both are Euler poses; global translation and rotation are removed first.
-    """
+def moving_joint_error(predicted: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Mean position error (mm) over the 22 moving joints: (..., 32, 3) x2 -> (...)."""
     joints = list(MOVING_JOINTS)
-    difference = (
-        euler_positions(predicted)[..., joints, :] - euler_positions(target)[..., joints, :]
-    )
+    difference = predicted[..., joints, :] - target[..., joints, :]
     return torch.linalg.vector_norm(difference, dim=-1).mean(dim=-1)
+
+
+def field_mpjpe(predicted_moving: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """The field's MPJPE (mm) at each frame, as later work's test code computes it:
+    (..., 22, 3) predicted moving joints and (..., 32, 3) true joints -> (...).
+
+    The 22 predictions are written into a copy of the truth's 32 joints, each joint that
+    sits on another takes that joint's prediction, the 4 fixed joints keep the truth, and
+    the distance is averaged over all 32 joints (so it is the 22-joint error x 22/32 plus
+    the copied joints' share).
+    """
+    dtype = torch.promote_types(predicted_moving.dtype, target.dtype)
+    target = target.to(dtype)
+    completed = target.clone()
+    completed[..., list(MOVING_JOINTS), :] = predicted_moving.to(dtype)
+    sitting, under = zip(*SITS_ON.items(), strict=True)
+    completed[..., list(sitting), :] = completed[..., list(under), :]
+    return torch.linalg.vector_norm(completed - target, dim=-1).mean(dim=-1)
+
+
+def position_error(predicted: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Mean position error (mm) over the 22 moving joints of two Euler pose sequences,
+    global translation and rotation removed first: (B, T, 99) x2 -> (B, T)."""
+    return moving_joint_error(euler_positions(predicted), euler_positions(target))

@@ -1,16 +1,19 @@
-"""The official error measure: Euler-angle distance on the 8 SRNN windows per action."""
+"""The error measures: the official Euler-angle distance, and two 3D joint errors (the
+field's MPJPE and the mean over the 22 moving joints), per window and frame."""
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 
 import torch
 
 from motionlab.data.h36m import FRAME_MS, GLOBAL_COLUMNS
 from motionlab.data.normalization import Normalization
+from motionlab.data.skeleton import MOVING_JOINTS
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
-from motionlab.evaluation.kinematics import position_error
+from motionlab.evaluation.kinematics import euler_positions, field_mpjpe, moving_joint_error
 
 #: Milliseconds reported by the paper (80-400) and by later work (560, 1000).
 REPORT_MS: tuple[int, ...] = (80, 160, 320, 400, 560, 1000)
@@ -50,9 +53,51 @@ def to_euler(normalized: torch.Tensor, normalization: Normalization) -> torch.Te
 EulerForecast = Callable[[torch.Tensor, int], torch.Tensor]
 
 
-#: The metrics every evaluation reports (Euler-angle error, 3D joint error in mm) and the
-#: suffix of their keys in results.json ("actions", "actions_mm", ...).
-METRICS: dict[str, str] = {"euler": "", "mm": "_mm"}
+@dataclass(frozen=True)
+class Metric:
+    """An error every evaluation reports, defined once: its key suffix in results.json
+    (``actions`` + suffix, ...), how tables title and print it, and what it computes."""
+
+    name: str
+    suffix: str
+    title: str
+    digits: int
+    description: str
+
+
+#: Every metric, in the order tables show them.
+METRIC_REGISTRY: dict[str, Metric] = {
+    metric.name: metric
+    for metric in (
+        Metric(
+            "euler",
+            "",
+            "Euler-angle error",
+            2,
+            "sqrt of summed squared Euler-angle differences, global columns zeroed",
+        ),
+        Metric(
+            "mm",
+            "_mm",
+            "mean position error of the 22 moving joints (mm)",
+            1,
+            "mean per-joint position error in mm over the 22 moving joints, global "
+            "translation and rotation removed",
+        ),
+        Metric(
+            "mpjpe",
+            "_mpjpe",
+            "MPJPE (mm)",
+            1,
+            "the field's MPJPE: mean over all 32 joints of the position error in mm at each "
+            "frame, global translation and root rotation zeroed; the 22 predicted joints "
+            "written into the ground truth's 32, the 6 joints that sit on others copied "
+            "from them",
+        ),
+    )
+}
+#: Metric name -> the suffix of its keys in results.json ("actions", "actions_mm", ...).
+METRICS: dict[str, str] = {name: metric.suffix for name, metric in METRIC_REGISTRY.items()}
 
 
 def window_errors(
@@ -66,8 +111,9 @@ def window_errors(
 
     ``windows[action]`` is (N, source_frames + T, width) in model space;
     ``forecast_euler(observed, T)`` returns (N, T, 99) Euler poses. Metrics: "euler" (the
-    paper's) and "mm" (mean per-joint position error of the 22 moving joints). Kept per
-    window so that two models can be compared on the same windows (paired).
+    paper's), "mm" (mean position error of the 22 moving joints) and "mpjpe" (the
+    field's 32-joint MPJPE), see :data:`METRIC_REGISTRY`. Kept per window so that two
+    models can be compared on the same windows (paired).
     """
     errors: dict[str, dict[str, torch.Tensor]] = {metric: {} for metric in METRICS}
     if not windows:
@@ -83,7 +129,10 @@ def window_errors(
     pairs = zip(actions, predicted.split(sizes), target.split(sizes), strict=True)
     for action, action_predicted, action_target in pairs:
         errors["euler"][action] = euler_error(action_predicted, action_target)
-        errors["mm"][action] = position_error(action_predicted, action_target)
+        predicted_joints = euler_positions(action_predicted)
+        true_joints = euler_positions(action_target)
+        errors["mm"][action] = moving_joint_error(predicted_joints, true_joints)
+        errors["mpjpe"][action] = field_mpjpe(predicted_joints[..., MOVING_JOINTS, :], true_joints)
     return errors
 
 

@@ -7,6 +7,7 @@ import csv
 from pathlib import Path
 from typing import Any
 
+from motionlab.evaluation.protocol import METRIC_REGISTRY
 from motionlab.evaluation.schema import ProtocolScores, Results
 
 #: Beside results.json, a training run's in-training evaluation (step, action, ms, error).
@@ -34,7 +35,7 @@ def counts_for(results: Results, action: str) -> bool:
 
 
 #: How each metric is shown: title and number format.
-SHOWN = {"euler": ("Euler-angle error", "5.2f"), "mm": ("3D joint position error (mm)", "5.1f")}
+SHOWN = {name: (m.title, f"5.{m.digits}f") for name, m in METRIC_REGISTRY.items()}
 
 
 def format_tables(results: Results) -> str:

@@ -17,6 +17,7 @@ from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.evaluation.forecast import euler_forecaster
 from motionlab.evaluation.intervals import Bootstrap, average_interval, mean_interval
 from motionlab.evaluation.protocol import (
+    METRIC_REGISTRY,
     METRICS,
     MIN_GT_STD,
     REPORT_MS,
@@ -26,6 +27,7 @@ from motionlab.evaluation.protocol import (
     pick_ms,
     window_errors,
 )
+from motionlab.evaluation.schema import REPEATED
 from motionlab.models.contract import device_of, model_name
 
 
@@ -40,18 +42,16 @@ def protocol_description(
         "fps": FPS,
         "observed_frames": SOURCE_FRAMES,
         "predicted_frames": future_frames,
-        "metric": "euler: sqrt of summed squared Euler-angle differences, global columns zeroed",
+        "metric": f"euler: {METRIC_REGISTRY['euler'].description}",
         "column_mask": f"ground-truth std > {MIN_GT_STD} over the {future_frames} predicted frames",
-        "metric_mm": "mean per-joint position error in mm over the 22 moving joints, global "
-        "translation and rotation removed",
+        **{
+            f"metric{metric.suffix}": metric.description
+            for metric in METRIC_REGISTRY.values()
+            if metric.suffix
+        },
     }
     description.update(get_protocol(protocol).describe(stride))
     return description
-
-
-#: What a results file repeats at its top level from its first protocol (the schema of a
-#: single-protocol file).
-TOP_LEVEL = ("protocol", "actions", "average", "actions_mm", "average_mm", "intervals")
 
 
 @torch.no_grad()
@@ -92,11 +92,12 @@ def evaluate_model(
         },
     }
     first = results["protocols"][protocols[0]]
-    results.update({key: first[key] for key in TOP_LEVEL})
+    results.update({key: first[key] for key in REPEATED})
     # per-frame curves (for the figures) at the top level only, of the first protocol
-    results.update({key: first[key] for key in ("per_frame", "per_frame_mm")})
+    per_frame = [f"per_frame{suffix}" for suffix in METRICS.values()]
+    results.update({key: first[key] for key in per_frame})
     for scored in results["protocols"].values():
-        for key in ("per_frame", "per_frame_mm"):
+        for key in per_frame:
             del scored[key]
     results["evaluated_actions"] = list(data.evaluable_actions)
     results["missing_actions"] = list(data.missing_actions)

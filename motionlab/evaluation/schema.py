@@ -25,7 +25,16 @@ from motionlab.errors import DataError
 from motionlab.evaluation.protocol import METRICS, frame_of_ms
 
 #: What a file repeats at its top level from its first protocol, in this order.
-REPEATED = ("protocol", "actions", "average", "actions_mm", "average_mm", "intervals")
+REPEATED = (
+    "protocol",
+    "actions",
+    "average",
+    "actions_mm",
+    "average_mm",
+    "actions_mpjpe",
+    "average_mpjpe",
+    "intervals",
+)
 
 
 class ResultsError(DataError):
@@ -65,10 +74,17 @@ class ProtocolScores:
     per_window: dict[str, list[list[float]]] | None = _field(
         "action -> each window's Euler-angle error at each reported ms (windows x ms)", dict
     )
-    actions_mm: PerAction | None = _field("action -> ms -> mean 3D joint error (mm)", dict)
+    actions_mm: PerAction | None = _field(
+        "action -> ms -> mean position error of the 22 moving joints (mm)", dict
+    )
     average_mm: dict[str, float] | None = _field("ms -> the mean of ``actions_mm``", dict)
     per_window_mm: dict[str, list[list[float]]] | None = _field(
         "action -> each window's 3D joint error (mm) at each reported ms", dict
+    )
+    actions_mpjpe: PerAction | None = _field("action -> ms -> mean MPJPE (mm), the field's", dict)
+    average_mpjpe: dict[str, float] | None = _field("ms -> the mean of ``actions_mpjpe``", dict)
+    per_window_mpjpe: dict[str, list[list[float]]] | None = _field(
+        "action -> each window's MPJPE (mm) at each reported ms", dict
     )
     extra: dict[str, Any] = field(
         default_factory=dict,
@@ -120,6 +136,9 @@ class Results:
     )
     per_frame_mm: dict[str, list[float]] | None = _field(
         "action -> the first protocol's mean 3D joint error (mm) at every predicted frame", dict
+    )
+    per_frame_mpjpe: dict[str, list[float]] | None = _field(
+        "action -> the first protocol's mean MPJPE (mm) at every predicted frame", dict
     )
     evaluated_actions: list[str] | None = _field("the actions with test recordings", list)
     missing_actions: list[str] | None = _field("the actions without: no numbers", list)

@@ -22,7 +22,7 @@ from motionlab.evaluation.intervals import (
     mean_interval,
     seeds_interval,
 )
-from motionlab.evaluation.protocol import METRICS
+from motionlab.evaluation.protocol import METRIC_REGISTRY, METRICS
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
 from motionlab.reporting.markdown import markdown_table
@@ -134,14 +134,15 @@ def protocol_sections(
     ]
     csv_rows = [["protocol", "metric", "row", "action", "ms", "mean", "low", "high", "runs"]]
     for protocol in protocols:
-        for metric, digits in (("euler", 2), ("mm", 1)):
+        for metric, shown in METRIC_REGISTRY.items():
             keys = sorted(k for k in cells if k[0] == protocol and k[1] == metric)
             if not keys:
                 continue
             ms = cells[keys[0]].ms
             actions = sorted({k[3] for k in keys})
             rows = sorted({k[2] for k in keys})
-            unit = "Euler-angle error" if metric == "euler" else "3D joint error (mm), average"
+            digits = shown.digits
+            unit = shown.title if metric == "euler" else f"{shown.title}, average"
             lines += [f"### {protocol}: {unit}", ""]
             header = ["row", "action", *(f"{m} ms" for m in ms)]
             shown_rows = []
