@@ -9,3 +9,8 @@ checkpoint:
 lr_monitor:
   _target_: lightning.pytorch.callbacks.LearningRateMonitor
   logging_interval: step
+# Ctrl-C / SIGTERM during training: last.ckpt at the end of the step in progress, one line
+# with the resume command, exit status 130 / 143 (a second signal stops at once)
+interrupts:
+  _target_: motionlab.training.interrupts.CheckpointOnInterrupt
+  dirpath: ${paths.run_dir}/checkpoints
