@@ -15,6 +15,7 @@ checkpoints (one per evaluation, plus last.ckpt), and results.json of the final 
 
 from __future__ import annotations
 
+import json
 import shutil
 from datetime import datetime, timezone
 from pathlib import Path
@@ -27,6 +28,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from motionlab.config.checks import TRAIN_RULES, check
 from motionlab.config.friendly import friendly_errors
+from motionlab.config.resume import checkpoint_and_run, resumed
+from motionlab.config.rows import row_of
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import Evaluation
 from motionlab.models.contract import is_trainable
@@ -36,6 +39,7 @@ from motionlab.training.datamodule import MotionDataModule
 from motionlab.training.jobs import job_name
 from motionlab.training.module import MotionForecaster
 from motionlab.training.provenance import git_commit, provenance
+from motionlab.training.quiet import quiet_lightning
 
 
 def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
@@ -56,7 +60,7 @@ def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
         actions=list(data.actions),
         one_hot=data.one_hot,
         optim=OmegaConf.to_container(cfg.optim, resolve=True),
-        row=cfg.row,
+        row=row_of(cfg),
     )
     return datamodule, module
 
@@ -70,8 +74,9 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     continues from it exactly.
     """
     check(cfg, TRAIN_RULES)
-    if cfg.ckpt_path:
-        check_checkpoint("ckpt_path", to_absolute_path(str(cfg.ckpt_path)))
+    ckpt_path = str(checkpoint_and_run(str(cfg.ckpt_path))[0]) if cfg.ckpt_path else None
+    if ckpt_path:
+        check_checkpoint("ckpt_path", ckpt_path)
     started, code = datetime.now(timezone.utc), git_commit()
     run_dir = Path(str(cfg.paths.run_dir))
     L.seed_everything(int(cfg.seed), workers=True, verbose=False)
@@ -86,7 +91,6 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         callbacks=callbacks,
         plugins=[AtomicCheckpointIO()],
     )
-    ckpt_path = to_absolute_path(str(cfg.ckpt_path)) if cfg.ckpt_path else None
     interrupted = run_dir / "checkpoints" / "last.ckpt"
     if ckpt_path is None and interrupted.exists():
         print(f"resuming from {interrupted}")
@@ -115,7 +119,7 @@ def _final_results(
         module.model.to(module.device), datamodule.load(), horizon_ms=int(cfg.eval_horizon_ms)
     )
     results["provenance"] = made
-    results["row"] = cfg.row
+    results["row"] = module.hparams.row
     results["trained_on"] = datamodule.trained_on
     results["seed"] = int(cfg.seed)
     results["step"] = step
@@ -145,13 +149,29 @@ def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
     return Path(to_absolute_path(str(cfg.record))) / name
 
 
+def _keep_earlier_results(run_dir: Path) -> None:
+    """``results.json``/``.csv`` of a run continued past its end, renamed after their step
+    (``results-step10000.json``), so that the continued run's own do not replace them."""
+    step = json.loads((run_dir / "results.json").read_text()).get("step")
+    for name in ("results.json", "results.csv"):
+        if (run_dir / name).exists():
+            (run_dir / name).rename(run_dir / name.replace("results", f"results-step{step}"))
+
+
 @hydra.main(version_base="1.3", config_path="../conf", config_name="train")
 @friendly_errors
 def main(cfg: DictConfig) -> None:
-    finished = Path(str(cfg.paths.run_dir)) / "results.json"
-    if finished.exists():  # a sweep run again into its folder: leave the job as it is
-        print(f"{finished.parent}: finished (its results.json is there), nothing to do")
+    resuming = bool(cfg.ckpt_path)
+    cfg = resumed(cfg)
+    run_dir = Path(str(cfg.paths.run_dir))
+    finished = run_dir / "results.json"
+    if finished.exists() and not resuming:  # a sweep run again into its folder
+        print(f"{run_dir}: finished (its results.json is there), nothing to do")
         return
+    if finished.exists():  # continued past its end: the earlier results are kept beside
+        _keep_earlier_results(run_dir)
+    print(f"run folder: {run_dir}\ncurves: tensorboard --logdir {run_dir}", flush=True)
+    quiet_lightning()
     results = train(cfg)
     if not results:  # a data-parallel run's other processes
         return

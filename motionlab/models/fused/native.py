@@ -7,7 +7,7 @@ project's 2-core CPU that, not the matrix products, was most of the bf16 trainin
 The C++ file keeps the products as ATen calls and does everything between two products
 in one vectorised pass, split over the threads, and runs the encoder's steps in one call.
 It computes what :mod:`motionlab.models.fused.step`'s Python reference computes, to float
-rounding (its sigmoid and tanh are its own polynomials; ``tests/test_native.py``), and
+rounding (its sigmoid and tanh are its own polynomials; ``tests/models/test_native.py``), and
 adds a tiled transposed copy of the weights, which ATen does at a fraction of the memory
 bandwidth.
 
@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import functools
 import os
+import sys
 import warnings
 from pathlib import Path
 from typing import Any
@@ -61,6 +62,12 @@ def ops() -> Any | None:
         return torch.ops.motionlab
     from torch.utils.cpp_extension import load
 
+    if not _built():  # a silent pause of ~10 s would look like a hang
+        print(
+            f"motionlab: building the C++ GRU step ({SOURCE.name}) once, about 10 s",
+            file=sys.stderr,
+            flush=True,
+        )
     errors = []
     for name, cflags, ldflags in _builds():
         try:
@@ -83,6 +90,20 @@ def ops() -> Any | None:
         stacklevel=2,
     )
     return None
+
+
+def _built() -> bool:
+    """Whether a build of the current source is in torch's extension cache already (then
+    loading it takes a fraction of a second)."""
+    from torch.utils.cpp_extension import get_default_build_root
+
+    root = Path(os.environ.get("TORCH_EXTENSIONS_DIR") or get_default_build_root())
+    newest = SOURCE.stat().st_mtime
+    return any(
+        library.stat().st_mtime >= newest
+        for name, _, _ in _builds()
+        for library in root.glob(f"**/{name}/{name}.so")
+    )
 
 
 def _loaded() -> bool:
