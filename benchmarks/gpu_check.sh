@@ -2,7 +2,7 @@
 # The GPU checks in one short run, its figures into one folder:
 #   benchmarks/gpu_check.sh [OUT_DIR] [--cpu] [--steps N]
 # OUT_DIR defaults to $OUT (the device machine's output folder) or ./gpu_check.
-#  1. equality: tests/test_device.py (the reference GRU on the device against the float64
+#  1. equality: tests/models/test_device.py (the reference GRU on the device against the float64
 #     CPU reference, a torch.compile'd training step with CUDA graphs keeping its
 #     gradients, evaluation on the device);
 #  2. speed: benchmarks/train_step.py on the device (plain loop vs model vs compiled with
@@ -27,7 +27,7 @@ status=0
   > "$out/device.txt" 2>&1
 
 echo "== equality ($device)"
-MOTIONLAB_TEST_DEVICE=$device python -m pytest -q -p no:cacheprovider tests/test_device.py \
+MOTIONLAB_TEST_DEVICE=$device python -m pytest -q -p no:cacheprovider tests/models/test_device.py \
   > "$out/equality.txt" 2>&1 || status=1
 tail -n 3 "$out/equality.txt"
 

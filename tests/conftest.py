@@ -15,6 +15,14 @@ from motionlab.data.synthetic import write_synthetic_release
 
 REPO = Path(__file__).resolve().parents[1]
 CONF = REPO / "conf"
+#: A table sweep's jobs made small: synthetic data, an 8-unit GRU, two steps.
+TINY_SWEEP = [
+    "data.synthetic=true",
+    "model.hidden_size=8",
+    "trainer.max_steps=2",
+    "trainer.enable_progress_bar=false",
+    "eval_horizon_ms=400",
+]
 #: Where the commands look (MOTIONLAB_H36M, else the README's data/h3.6m.zip), then the
 #: shared development copy beside the checkout.
 REAL_DATA_PLACES = [

@@ -110,7 +110,7 @@ def test_commands_are_few_and_the_rest_lives_in_packages():
     commands = [m for m in modules if m not in LAYERS]
     assert len(modules) <= 9, modules
     for command in commands:
-        assert "if __name__ == \"__main__\":" in (PACKAGE / f"{command}.py").read_text(), command
+        assert 'if __name__ == "__main__":' in (PACKAGE / f"{command}.py").read_text(), command
 
 
 def test_the_layer_test_catches_an_arrow_up(tmp_path, monkeypatch):

@@ -10,7 +10,7 @@ replicate's mean is one matrix product, for 8 windows or 4,000.
 
 The percentile bootstrap is narrow for very small samples: at the official protocol's 8
 windows per action its "95%" intervals cover the true mean of skewed error samples about
-85% of the time (``tests/test_intervals.py`` measures it); at 64 windows and more, about
+85% of the time (``tests/evaluation/test_intervals.py`` measures it); at 64 windows and more, about
 95%. Read 8-window intervals as a lower bound on the uncertainty.
 """
 

@@ -1,11 +1,5 @@
-"""The GRU the paper's model is built from: its parameters, and one way to run them.
-
-The cell is the TensorFlow 1.x GRU of the official code,
-``h' = u * h + (1 - u) * tanh(W_c [x; r * h] + b_c)`` with ``[r, u] = sigmoid(W_g [x; h] + b_g)``:
-the reset gate multiplies the state *before* the candidate's matrix product (PyTorch's
-``nn.GRUCell`` applies it after). Its initialisation decides which numbers come out, so
-the official one is the default: Glorot-uniform over each full [input; state] kernel, gate
-biases 1, candidate bias 0. ``init="pytorch"`` gives PyTorch's defaults instead.
+"""Running the paper's GRU: a stack of its cells (:mod:`motionlab.models.gru_cell`, the TF
+1.x formulation and initialisation) behind one narrow interface, in two implementations.
 
 A forward pass runs a stack of cells through an :class:`Unroll`, the narrow interface a
 forecaster calls: ``sequence`` consumes a whole sequence whose frames are known in
@@ -13,7 +7,7 @@ advance (an encoder), ``step`` takes one input (a decoder feeding back its predi
 Two implementations compute the same numbers:
 
 - ``"reference"`` (:class:`ReferenceUnroll`, below): one plain PyTorch expression per step,
-  readable against the formula above, differentiable by autograd, and capturable whole by
+  readable against the cell's formula, differentiable by autograd, and capturable whole by
   ``torch.compile``. It runs on any device and dtype.
 - ``"fused"`` (:mod:`motionlab.models.fused`): the same arithmetic arranged for a CPU at
   batch 16, where a step costs memory traffic and bookkeeping rather than arithmetic:

@@ -9,7 +9,7 @@ products' weight gradients deferred to one product per sequence
 (:mod:`motionlab.models.fused.deferred`). The encoder, whose inputs are all known in advance,
 runs all its steps in one node (:func:`tf_gru_sequence`); the decoder, whose next input
 may be its own prediction, one node per step (:func:`tf_gru_step`). The numbers are those
-of the plain formulation (``tests/test_fast_path.py``).
+of the plain formulation (``tests/models/test_fast_path.py``).
 
 The arithmetic exists twice with one signature: :func:`forward`, :func:`backward` and
 their sequence versions below, the readable reference, and their C++ twin

@@ -4,7 +4,7 @@
 //
 // motionlab/models/native.py builds this file and says why it exists; the Python
 // reference it agrees with (to float rounding: sigmoid and tanh are evaluated here by
-// their own polynomials) is motionlab/models/gru_step.py, checked by tests/test_native.py.
+// their own polynomials) is motionlab/models/fused/step.py, checked by tests/models/test_native.py.
 #include <ATen/ATen.h>
 #include <ATen/Parallel.h>
 #include <torch/library.h>

@@ -354,7 +354,9 @@ def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) ->
     paper = {"ERD": 0.93, "LSTM-3LR": 0.77, "SRNN": 0.81}  # Table 1, walking, 80 ms
     for row, printed in paper.items():
         assert float(by_row[row]["paper"]) == pytest.approx(printed)
-        assert by_row[row]["ours"] not in ("", None)
+        # runs on synthetic data are rows of their own, never set beside the paper's
+        assert by_row[row]["ours"] in ("", None)
+        assert by_row[f"{row} (synthetic data)"]["ours"] not in ("", None)
     far = (out / "report.md").read_text().split("from the paper")[1]
     assert "SRNN, walking" in far and "trained 3 of its authors' 15000 steps" in far
 

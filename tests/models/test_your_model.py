@@ -91,7 +91,8 @@ def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path, cli) -> 
     done = cli("motionlab.report", str(out), cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
     with (out / "report.csv").open() as handle:
-        rows = [r for r in csv.DictReader(handle) if r["row"] == "velocity_mlp_10"]
+        own = "velocity_mlp_10 (synthetic data)"  # a synthetic run: marked, not the paper's
+        rows = [r for r in csv.DictReader(handle) if r["row"] == own]
     walking_80 = next(r for r in rows if r["action"] == "walking" and r["ms"] == "80")
     assert float(walking_80["ours"]) == pytest.approx(trained["actions"]["walking"]["80"], abs=1e-4)
 

@@ -10,7 +10,7 @@ import pytest
 
 from motionlab.reporting.paper import write_report
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 RECORD = REPO / "results"
 
 

@@ -12,6 +12,7 @@ from conftest import REPO, compose_config
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
+from motionlab.config.rows import paper_rows, row_of
 from motionlab.evaluation.runner import Evaluation
 from motionlab.training.datamodule import MotionDataModule
 
@@ -80,3 +81,51 @@ def test_the_eval_group_builds_its_evaluation() -> None:
     assert evaluation.bootstrap.resamples == cfg.eval.bootstrap.resamples
     default = instantiate(compose_config("evaluate").eval, _convert_="all")
     assert default.protocols == ["srnn8"] and default.all_stride == 10
+
+
+@pytest.mark.parametrize(
+    ("overrides", "row"),
+    [
+        (["model=residual", "data=multi_action"], "Residual sup. (MA)"),  # the main job
+        (["data=multi_action_unsup"], "Residual unsup. (MA)"),
+        (["weights=untied"], "Untied (MA)"),
+        (["data=single_action", "data.action=eating", "optim=single_action"], "Residual (SA)"),
+        (
+            [
+                "model=seq2seq",
+                "loss=supervised",
+                "horizon=1s",
+                "data=single_action",
+                "optim=single_action",
+            ],
+            "Zero noise (SA)",
+        ),
+        (["model=zero_velocity"], "Zero-velocity"),
+        # what does not change what is trained does not change the row
+        (
+            [
+                "experiment=residual_sup_ma",
+                "trainer.max_steps=10000",
+                "seed=2",
+                "trainer.precision=bf16-mixed",
+                "model.impl=reference",
+                "data.allow_missing=true",
+            ],
+            "Residual sup. (MA)",
+        ),
+    ],
+)
+def test_a_run_is_the_row_its_configuration_is(overrides: list[str], row: str) -> None:
+    assert row_of(compose_config("train", *overrides)) == row
+
+
+def test_a_changed_preset_is_no_longer_its_row_and_synthetic_runs_are_marked() -> None:
+    assert (
+        row_of(compose_config("train", "experiment=residual_sup_ma", "model.hidden_size=8")) is None
+    )
+    assert row_of(compose_config("train", "experiment=residual_sup_ma", "optim.lr=0.05")) is None
+    study = compose_config("train", "experiment=residual_sup_ma", "optim.lr=0.05", "row=mine")
+    assert row_of(study) == "mine"
+    synthetic = compose_config("train", "experiment=residual_sup_ma", "data=synthetic")
+    assert row_of(synthetic) == "Residual sup. (MA) (synthetic data)"
+    assert row_of(synthetic) not in paper_rows()

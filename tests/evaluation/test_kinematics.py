@@ -77,7 +77,9 @@ def test_global_motion_is_removed() -> None:
 
 
 def test_euler_to_rotmat_inverts_the_protocol_conversion() -> None:
-    expmaps = torch.randn(50, 3, dtype=torch.float64)
+    # seeded: an unseeded draw depends on the tests before it, and one near gimbal lock
+    # (where the official conversion's arcsine loses digits) misses the tolerance
+    expmaps = torch.randn(50, 3, dtype=torch.float64, generator=torch.Generator().manual_seed(1))
     euler = poses_to_euler(torch.cat([torch.zeros(50, 3, dtype=torch.float64), expmaps], 1))[:, 3:]
     assert torch.allclose(euler_to_rotmat(euler), expmap_to_rotmat(expmaps), atol=1e-6)
 

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
+from conftest import TINY_SWEEP
 from hydra import compose, initialize_config_dir
 
 from hydra_plugins.motionlab_table_sweeper.table_sweeper import table_jobs
@@ -16,16 +17,8 @@ from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.paper import build_report, differences_section, write_report
 from motionlab.train import train
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
+CONF = Path(__file__).resolve().parents[2] / "conf"
 PRESETS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
-#: A table sweep's jobs made small: synthetic data, an 8-unit GRU, two steps.
-TINY_SWEEP = [
-    "data.synthetic=true",
-    "model.hidden_size=8",
-    "trainer.max_steps=2",
-    "trainer.enable_progress_bar=false",
-    "eval_horizon_ms=400",
-]
 
 
 def compose_train(*overrides: str, hydra: bool = False):
@@ -78,7 +71,8 @@ def test_every_preset_runs_a_few_steps(tmp_path: Path, preset: str) -> None:
     elif "running_average" not in preset and "zero_velocity" not in preset:
         overrides.append("model.hidden_size=16")
     results = train(compose_train(*overrides))
-    assert results["row"] == compose_train(f"experiment={preset}").row
+    # on synthetic data: the preset's row, marked so that it is never set beside the paper
+    assert results["row"] == compose_train(f"experiment={preset}").row + " (synthetic data)"
     assert results["actions"]
 
 
@@ -220,7 +214,7 @@ def test_a_table_sweep_runs_and_reports(tmp_path: Path, cli, tiny_table) -> None
     found = sorted(tmp_path.rglob("results.json"))
     assert len(found) == 2
     rows = {json.loads(f.read_text())["row"] for f in found}
-    assert rows == {"Residual (SA)", "Residual sup. (MA)"}
+    assert rows == {"Residual (SA) (synthetic data)", "Residual sup. (MA) (synthetic data)"}
     [sweep_dir] = {f.parent for f in tmp_path.rglob("multirun.yaml")}
     # job folders named after the table's cells
     assert {str(f.parent.relative_to(sweep_dir)) for f in found} == {
@@ -232,7 +226,10 @@ def test_a_table_sweep_runs_and_reports(tmp_path: Path, cli, tiny_table) -> None
         "walking"
     ]
     ours = " | ".join(f"{walking[str(ms)]:.2f}" for ms in PAPER_MS)
-    assert f"| Residual (SA) | {ours} |" in (sweep_dir / "report.md").read_text()
+    report = (sweep_dir / "report.md").read_text()
+    assert f"| Residual (SA) (synthetic data) | {ours} |" in report
+    # the paper's own row has no number of ours
+    assert "| Residual (SA) | — | — | — | — |" in report
 
 
 def test_a_record_is_completed_job_by_job(tmp_path: Path, cli, tiny_table) -> None:

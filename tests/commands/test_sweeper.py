@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import TINY_SWEEP
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
 
@@ -24,14 +25,6 @@ from hydra_plugins.motionlab_table_sweeper.table_sweeper import (
 )
 
 PLUGINS = Path(table_sweeper.__file__).resolve().parents[1]
-#: A table sweep's jobs made small: synthetic data, an 8-unit GRU, two steps.
-TINY_SWEEP = [
-    "data.synthetic=true",
-    "model.hidden_size=8",
-    "trainer.max_steps=2",
-    "trainer.enable_progress_bar=false",
-    "eval_horizon_ms=400",
-]
 COMPLETE = "the table is complete"
 
 

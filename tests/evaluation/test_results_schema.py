@@ -14,7 +14,7 @@ from motionlab.evaluation.results import write_results
 from motionlab.evaluation.schema import Results, ResultsError, read_results
 from motionlab.reporting.paper import find_results
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 COMMITTED = sorted(
     [*(REPO / "results").rglob("results.json"), *(REPO / "benchmarks").rglob("results.json")]
 )

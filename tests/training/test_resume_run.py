@@ -1,0 +1,76 @@
+"""Resuming is the run's: its own configuration, its own folder, and no silent change."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+TINY = [
+    "data=synthetic",
+    "model.hidden_size=8",
+    "trainer.val_check_interval=2",
+    "trainer.enable_progress_bar=false",
+    "eval_horizon_ms=400",
+]
+
+
+def test_a_resumed_run_keeps_its_model_and_folder(tmp_path: Path, cli) -> None:
+    """``model=seq2seq`` (no residual) resumed with the README's command and no model
+    switch: the run goes on as seq2seq, in its folder, its earlier results kept."""
+    run = tmp_path / "run"
+    first = cli(
+        "motionlab.train",
+        *TINY,
+        "model=seq2seq",
+        "trainer.max_steps=4",
+        f"hydra.run.dir={run}",
+        cwd=tmp_path,
+    )
+    assert first.returncode == 0, first.stderr[-2000:]
+    assert json.loads((run / "results.json").read_text())["step"] == 4
+
+    again = cli(
+        "motionlab.train",
+        f"ckpt_path={run}/checkpoints/last.ckpt",
+        "trainer.max_steps=6",
+        cwd=tmp_path,
+    )
+    assert again.returncode == 0, again.stderr[-2000:]
+    results = json.loads((run / "results.json").read_text())
+    assert results["step"] == 6 and results["config"]["model"]["residual"] is False
+    assert results["config"]["trainer"]["max_steps"] == 6
+    assert json.loads((run / "results-step4.json").read_text())["step"] == 4
+    assert not (tmp_path / "outputs").exists() or not any((tmp_path / "outputs").rglob("*.ckpt"))
+    assert len(list((run / "tensorboard").glob("events.*"))) == 2  # one run, two sessions
+
+
+def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, cli) -> None:
+    run = tmp_path / "run"
+    first = cli(
+        "motionlab.train",
+        *TINY,
+        "model=seq2seq",
+        "trainer.max_steps=2",
+        f"hydra.run.dir={run}",
+        cwd=tmp_path,
+    )
+    assert first.returncode == 0, first.stderr[-2000:]
+    before = (run / "results.json").read_bytes()
+
+    refused = cli("motionlab.train", f"ckpt_path={run}", "model=residual", cwd=tmp_path)
+    assert refused.returncode == 2
+    [line] = refused.stderr.strip().splitlines()
+    assert "model=residual" in line and "cannot change" in line and str(run) in line
+    # the run's own value typed again is no change
+    same = cli(
+        "motionlab.train",
+        f"ckpt_path={run}",
+        "model=seq2seq",
+        "model.hidden_size=8",
+        "data=synthetic",
+        "trainer.max_steps=3",
+        cwd=tmp_path,
+    )
+    assert same.returncode == 0, same.stderr[-2000:]
+    assert json.loads((run / "results.json").read_text())["step"] == 3
+    assert (run / "results-step2.json").read_bytes() == before
