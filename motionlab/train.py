@@ -38,6 +38,7 @@ from motionlab.training.curves import write_curves
 from motionlab.training.datamodule import MotionDataModule
 from motionlab.training.jobs import job_name
 from motionlab.training.module import MotionForecaster
+from motionlab.training.progress import StepProgressBar
 from motionlab.training.provenance import git_commit, provenance
 from motionlab.training.quiet import quiet_lightning
 
@@ -85,6 +86,8 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         made = provenance("cpu", None, started, code)
         return _final_results(module, datamodule, cfg, made, step=0, checkpoint=None)
     callbacks = [instantiate(c) for c in cfg.callbacks.values()]
+    if cfg.trainer.get("enable_progress_bar", True):  # Lightning refuses a bar otherwise
+        callbacks.append(StepProgressBar())
     trainer: L.Trainer = instantiate(
         cfg.trainer,
         logger=instantiate(cfg.logger),

@@ -357,7 +357,19 @@ def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) ->
         # runs on synthetic data are rows of their own, never set beside the paper's
         assert by_row[row]["ours"] in ("", None)
         assert by_row[f"{row} (synthetic data)"]["ours"] not in ("", None)
-    far = (out / "report.md").read_text().split("from the paper")[1]
+    differences = (out / "report.md").read_text().split("from the paper")[1].split("\n## ")[0]
+    assert "SRNN" not in differences  # synthetic runs are not set beside the paper
+    # the same runs as if on the real release: set beside the paper, with their budget
+    real = tmp_path / "as_real"
+    for found in out.rglob("results.json"):
+        results = json.loads(found.read_text())
+        results["config"]["data"]["synthetic"] = False
+        results["row"] = results["row"].removesuffix(" (synthetic data)")
+        (real / found.parent.relative_to(out)).mkdir(parents=True)
+        (real / found.relative_to(out)).write_text(json.dumps(results))
+    done = cli("motionlab.report", str(real), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-3000:]
+    far = (real / "report.md").read_text().split("from the paper")[1]
     assert "SRNN, walking" in far and "trained 3 of its authors' 15000 steps" in far
 
 

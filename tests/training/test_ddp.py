@@ -29,7 +29,7 @@ COMMAND = [
 ]
 
 
-def train(run_dir: Path, *extra: str) -> None:
+def train(run_dir: Path, *extra: str) -> str:
     env = {**os.environ, "PYTHONWARNINGS": "ignore", "OMP_NUM_THREADS": "1"}
     done = subprocess.run(
         [*COMMAND, f"paths.run_dir={run_dir}", *extra],
@@ -40,6 +40,7 @@ def train(run_dir: Path, *extra: str) -> None:
     )
     assert done.returncode == 0, done.stderr[-3000:]
     assert done.stdout.count("wrote ") == 1  # results written once
+    return done.stdout + done.stderr
 
 
 def loss_curve(run_dir: Path) -> list[tuple[int, float]]:
@@ -54,7 +55,9 @@ def loss_curve(run_dir: Path) -> list[tuple[int, float]]:
 @pytest.mark.parametrize("strategy", ["ddp_spawn", "ddp"])
 def test_two_processes_train_what_one_process_trains(tmp_path: Path, strategy: str) -> None:
     train(tmp_path / "one")
-    train(tmp_path / "two", f"trainer.strategy={strategy}", "trainer.devices=2")
+    said = train(tmp_path / "two", f"trainer.strategy={strategy}", "trainer.devices=2")
+    # both ranks really ran (Lightning's line from each process of the group)
+    assert "GLOBAL_RANK: 0, MEMBER: 1/2" in said and "GLOBAL_RANK: 1, MEMBER: 2/2" in said
     one, two = loss_curve(tmp_path / "one"), loss_curve(tmp_path / "two")
     assert [s for s, _ in one] == [s for s, _ in two] == list(range(20))
     assert all(abs(a - b) <= 1e-5 * abs(a) for (_, a), (_, b) in zip(one, two, strict=True))

@@ -74,3 +74,28 @@ def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, cli
     assert same.returncode == 0, same.stderr[-2000:]
     assert json.loads((run / "results.json").read_text())["step"] == 3
     assert (run / "results-step2.json").read_bytes() == before
+
+
+def test_the_resumed_progress_bar_counts_the_runs_steps(tmp_path: Path, cli) -> None:
+    """Total ``max_steps``, position the global step: a run resumed at 4 of 6 counts on
+    from there to 6/6, not from zero."""
+    run = tmp_path / "run"
+    first = cli(
+        "motionlab.train", *TINY, "trainer.max_steps=4", f"hydra.run.dir={run}", cwd=tmp_path
+    )
+    assert first.returncode == 0, first.stderr[-2000:]
+    again = cli(
+        "motionlab.train",
+        f"ckpt_path={run}",
+        "trainer.max_steps=6",
+        "trainer.enable_progress_bar=true",
+        cwd=tmp_path,
+    )
+    assert again.returncode == 0, again.stderr[-2000:]
+    shown = again.stdout + again.stderr  # wherever tqdm writes
+    bars = [part for part in shown.replace("\n", "\r").split("\r") if part.startswith("Training")]
+    # (Lightning draws 0/? and 0/6 before the restored step is known)
+    counted = [bar for bar in bars if "/6 " in bar and " 0/6 " not in bar]
+    assert counted and " 6/6 " in counted[-1], bars
+    assert " 5/6 " in counted[0] or " 4/6 " in counted[0], bars  # from the restored step
+    assert not any(" 1/6 " in bar for bar in counted), bars  # not from zero

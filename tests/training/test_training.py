@@ -72,7 +72,9 @@ def final_weights(run_dir: Path) -> dict[str, torch.Tensor]:
 
 
 def test_resume_reaches_the_same_weights(tmp_path: Path) -> None:
-    common = [*TINY, "trainer.val_check_interval=3"]
+    # Adam's state and a rate that changes at steps 2 and 4: a resume that lost either
+    # (or ignored the checkpoint) would end elsewhere
+    common = [*TINY, "trainer.val_check_interval=3", "optim=adam", "optim.scheduler.step_size=2"]
     train(config(tmp_path / "straight", *common, "trainer.max_steps=6"))
     train(config(tmp_path / "first", *common, "trainer.max_steps=3"))
     resumed = train(
@@ -155,6 +157,8 @@ def test_resume_after_sigkill_matches_an_uninterrupted_run(tmp_path: Path) -> No
         "trainer.val_check_interval=100",
         "trainer.max_steps=400",
         "eval_horizon_ms=400",
+        "optim=adam",  # state to lose, and a rate that changes every 50 steps
+        "optim.scheduler.step_size=50",
     ]
     train(config(tmp_path / "straight", *common))
     killed_dir = tmp_path / "killed"
@@ -176,7 +180,9 @@ def test_resume_after_sigkill_matches_an_uninterrupted_run(tmp_path: Path) -> No
         assert process.poll() is None and time.time() < deadline, "no checkpoint appeared"
         time.sleep(0.05)
     os.kill(process.pid, signal.SIGKILL)
-    process.wait()
+    assert process.wait() == -signal.SIGKILL
+    stopped = torch.load(killed_dir / "checkpoints" / "last.ckpt", weights_only=False)
+    assert 100 <= stopped["global_step"] < 400
     # a save interrupted by the kill leaves only a .partial file, never a torn last.ckpt
     resumed = train(
         config(
