@@ -151,6 +151,7 @@ def test_a_finished_record_launches_nothing(tmp_path: Path, cli, tiny_table) -> 
     )
 
 
+@pytest.mark.slow
 def test_a_command_line_sweep_names_each_job_by_its_value(tmp_path: Path, cli, tiny_table) -> None:
     """``optim.lr=0.005,0.05`` doubles the table's jobs; each job's folder is its cell plus
     the value it was given, and each job ran with that value."""

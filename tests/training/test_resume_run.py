@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
+
 TINY = [
     "data=synthetic",
     "model.hidden_size=8",
@@ -14,6 +16,7 @@ TINY = [
 ]
 
 
+@pytest.mark.slow
 def test_a_resumed_run_keeps_its_model_and_folder(tmp_path: Path, cli) -> None:
     """``model=seq2seq`` (no residual) resumed with the README's command and no model
     switch: the run goes on as seq2seq, in its folder, its earlier results kept."""
@@ -76,6 +79,7 @@ def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, cli
     assert (run / "results-step2.json").read_bytes() == before
 
 
+@pytest.mark.slow
 def test_the_resumed_progress_bar_counts_the_runs_steps(tmp_path: Path, cli) -> None:
     """Total ``max_steps``, position the global step: a run resumed at 4 of 6 counts on
     from there to 6/6, not from zero."""

@@ -176,7 +176,8 @@ def test_resume_after_sigkill_matches_an_uninterrupted_run(tmp_path: Path) -> No
         env={**os.environ, "PYTHONWARNINGS": "ignore"},
     )
     deadline = time.time() + 300
-    while not (killed_dir / "checkpoints" / "step000100.ckpt").exists():
+    saved = [killed_dir / "checkpoints" / name for name in ("step000100.ckpt", "last.ckpt")]
+    while not all(path.exists() for path in saved):  # last.ckpt is written after the step's
         assert process.poll() is None and time.time() < deadline, "no checkpoint appeared"
         time.sleep(0.05)
     os.kill(process.pid, signal.SIGKILL)
