@@ -28,8 +28,15 @@ PLUGINS = Path(table_sweeper.__file__).resolve().parents[1]
 COMPLETE = "the table is complete"
 
 
+def is_private_hydra(name: str) -> bool:
+    """A Hydra module or attribute path with a part that starts with ``_`` (Hydra's mark
+    for what is not its public API)."""
+    parts = name.split(".")
+    return parts[0] == "hydra" and any(part.startswith("_") for part in parts[1:])
+
+
 def private_hydra_uses(source: str) -> list[str]:
-    """Every import of, or attribute path through, ``hydra._internal`` in ``source``."""
+    """Every import of, or attribute path through, a private Hydra module in ``source``."""
     found = []
     for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.ImportFrom):
@@ -40,15 +47,15 @@ def private_hydra_uses(source: str) -> list[str]:
             names = [f"{node.value.id}.{node.attr}"]
         else:
             continue
-        found += [f"line {node.lineno}: {n}" for n in names if n.startswith("hydra._internal")]
+        found += [f"line {node.lineno}: {n}" for n in names if is_private_hydra(n)]
     return found
 
 
 def test_the_private_use_check_finds_what_it_looks_for() -> None:
-    """The check below can fail: it sees each way of reaching Hydra's internals."""
-    assert len(private_hydra_uses("from hydra._internal.core_plugins import x")) == 1
-    assert len(private_hydra_uses("import hydra._internal.utils")) == 1
-    assert len(private_hydra_uses("import hydra\nhydra._internal")) == 1
+    """The check below can fail: it sees each way of reaching a private Hydra module."""
+    assert len(private_hydra_uses("from hydra._private.core_plugins import x")) == 1
+    assert len(private_hydra_uses("import hydra.core._private")) == 1
+    assert len(private_hydra_uses("import hydra\nhydra._private")) == 1
     assert private_hydra_uses("from hydra.plugins.sweeper import Sweeper") == []
 
 
@@ -62,7 +69,7 @@ def test_the_plugins_use_only_public_hydra(module: Path) -> None:
 
 
 def test_the_sweeper_is_built_on_the_public_sweeper_only() -> None:
-    assert not [c for c in TableSweeper.__mro__ if c.__module__.startswith("hydra._internal")]
+    assert not [c for c in TableSweeper.__mro__ if is_private_hydra(c.__module__)]
 
 
 def parsed(*overrides: str):
