@@ -16,20 +16,19 @@ TINY = [
 ]
 
 
+def first_run(tmp_path: Path, cli, *overrides: str) -> Path:
+    """A tiny run into ``tmp_path/run``, finished: the run the tests resume."""
+    run = tmp_path / "run"
+    done = cli("motionlab.train", *TINY, *overrides, f"hydra.run.dir={run}", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return run
+
+
 @pytest.mark.slow
 def test_a_resumed_run_keeps_its_model_and_folder(tmp_path: Path, cli) -> None:
     """``model=seq2seq`` (no residual) resumed with the README's command and no model
     switch: the run goes on as seq2seq, in its folder, its earlier results kept."""
-    run = tmp_path / "run"
-    first = cli(
-        "motionlab.train",
-        *TINY,
-        "model=seq2seq",
-        "trainer.max_steps=4",
-        f"hydra.run.dir={run}",
-        cwd=tmp_path,
-    )
-    assert first.returncode == 0, first.stderr[-2000:]
+    run = first_run(tmp_path, cli, "model=seq2seq", "trainer.max_steps=4")
     assert json.loads((run / "results.json").read_text())["step"] == 4
 
     again = cli(
@@ -48,16 +47,7 @@ def test_a_resumed_run_keeps_its_model_and_folder(tmp_path: Path, cli) -> None:
 
 
 def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, cli) -> None:
-    run = tmp_path / "run"
-    first = cli(
-        "motionlab.train",
-        *TINY,
-        "model=seq2seq",
-        "trainer.max_steps=2",
-        f"hydra.run.dir={run}",
-        cwd=tmp_path,
-    )
-    assert first.returncode == 0, first.stderr[-2000:]
+    run = first_run(tmp_path, cli, "model=seq2seq", "trainer.max_steps=2")
     before = (run / "results.json").read_bytes()
 
     refused = cli("motionlab.train", f"ckpt_path={run}", "model=residual", cwd=tmp_path)
@@ -83,11 +73,7 @@ def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, cli
 def test_the_resumed_progress_bar_counts_the_runs_steps(tmp_path: Path, cli) -> None:
     """Total ``max_steps``, position the global step: a run resumed at 4 of 6 counts on
     from there to 6/6, not from zero."""
-    run = tmp_path / "run"
-    first = cli(
-        "motionlab.train", *TINY, "trainer.max_steps=4", f"hydra.run.dir={run}", cwd=tmp_path
-    )
-    assert first.returncode == 0, first.stderr[-2000:]
+    run = first_run(tmp_path, cli, "trainer.max_steps=4")
     again = cli(
         "motionlab.train",
         f"ckpt_path={run}",
