@@ -23,13 +23,15 @@ def friendly_errors(task: Callable[..., Any]) -> Callable[..., Any]:
             return task(*args, **kwargs)
         except (DataError, ConfigError) as err:
             print(f"error: {err}", file=sys.stderr)
-            _remove_empty_run_folder()
+            remove_empty_run_folder()
             raise SystemExit(2) from None
 
     return wrapper
 
 
-def _remove_empty_run_folder() -> None:
+def remove_empty_run_folder() -> None:
+    """Take back the folder Hydra made for this command when nothing but Hydra's own files
+    and logs is in it (and its date folder, if that is left empty)."""
     try:
         from hydra.core.hydra_config import HydraConfig
 

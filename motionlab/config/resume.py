@@ -11,13 +11,13 @@ repeats the run's own value is no change and is accepted.
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf, open_dict
 
+from motionlab.config.friendly import remove_empty_run_folder
 from motionlab.errors import ConfigError
 
 #: Keys a resume may change: how long and where it runs, not what it trains.
@@ -74,7 +74,7 @@ def resumed(cfg: DictConfig) -> DictConfig:
                 OmegaConf.update(saved, key, OmegaConf.select(cfg, key), merge=False)
         saved.ckpt_path = str(checkpoint)
         saved.paths.run_dir = str(run)
-    _leave_new_folder(cfg, run)
+    remove_empty_run_folder()  # this command's own folder: the run goes on in ``run``
     return saved
 
 
@@ -89,13 +89,3 @@ def _value(cfg: DictConfig, key: str) -> object:
     """The resolved value at ``key`` (a group's whole node for a group choice)."""
     node = OmegaConf.select(cfg, key, default=None, throw_on_resolution_failure=False)
     return OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
-
-
-def _leave_new_folder(cfg: DictConfig, run: Path) -> None:
-    """Take back the folder Hydra made for this command (it holds only Hydra's copy of
-    the command's own configuration): the run goes on in ``run``."""
-    new = Path(str(cfg.paths.run_dir))
-    if new.resolve() == run.resolve() or not new.is_dir():
-        return
-    if all(p.name == ".hydra" or p.suffix == ".log" for p in new.iterdir()):
-        shutil.rmtree(new, ignore_errors=True)
