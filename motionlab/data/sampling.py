@@ -19,6 +19,23 @@ from torch.utils.data import Dataset, IterableDataset, get_worker_info
 from motionlab.data.windows import SKIP_FRAMES
 from motionlab.errors import DataError
 
+#: The third seed word of the time-reversal draws (apart from the windows' own draws).
+REVERSAL_STREAM = 1
+
+
+def reverse_some(batch: torch.Tensor, probability: float, seed: int, step: int) -> torch.Tensor:
+    """``batch`` (windows, frames, columns) with each window reversed in time with
+    ``probability``, drawn from ``(seed, step)`` alone (later work's augmentation: a motion
+    played backwards is a motion too); the batch itself when ``probability`` is 0."""
+    if not probability:
+        return batch
+    flips = np.random.default_rng([seed, step, REVERSAL_STREAM]).random(len(batch)) < probability
+    if not flips.any():
+        return batch
+    batch = batch.clone()
+    batch[flips] = batch[flips].flip(1)
+    return batch
+
 
 class TrainingWindows(IterableDataset):
     """Yields (batch_size, window_frames, columns) float32 batches for steps start, start+1...
@@ -40,6 +57,7 @@ class TrainingWindows(IterableDataset):
         start_step: int = 0,
         rank: int = 0,
         world_size: int = 1,
+        time_reversal: float = 0.0,
     ) -> None:
         super().__init__()
         if batch_size % world_size:
@@ -55,7 +73,7 @@ class TrainingWindows(IterableDataset):
             )
         self.sequences = [torch.from_numpy(np.ascontiguousarray(s)) for s in sequences]
         self.window_frames, self.batch_size = window_frames, batch_size
-        self.seed, self.start_step = seed, start_step
+        self.seed, self.start_step, self.time_reversal = seed, start_step, time_reversal
         share = batch_size // world_size
         self.rows = slice(rank * share, (rank + 1) * share)
 
@@ -65,12 +83,13 @@ class TrainingWindows(IterableDataset):
         chosen = rng.integers(0, len(self.sequences), size=self.batch_size)
         lengths = np.array([len(self.sequences[i]) for i in chosen])
         starts = rng.integers(SKIP_FRAMES, lengths - self.window_frames)
-        return torch.stack(
+        batch = torch.stack(
             [
                 self.sequences[i][s : s + self.window_frames]
-                for i, s in zip(chosen[self.rows], starts[self.rows], strict=True)
+                for i, s in zip(chosen, starts, strict=True)
             ]
         )
+        return reverse_some(batch, self.time_reversal, self.seed, step)[self.rows]
 
     def __iter__(self) -> Iterator[torch.Tensor]:
         worker = get_worker_info()
@@ -80,22 +99,28 @@ class TrainingWindows(IterableDataset):
 
 
 class StridedWindows(Dataset):
-    """Every window of ``window_frames`` frames starting at 16, 16 + stride, ... of every
-    sequence: the prior-work code's training set (:class:`EpochWindows` serves it)."""
+    """Every window of ``window_frames`` frames starting at ``first_frame``,
+    ``first_frame + stride``, ... of every sequence: the prior-work code's training set
+    (frame 16 on, stride 100), or later work's (every window: frame 0 on, stride 1);
+    :class:`EpochWindows` serves it."""
 
     def __init__(
-        self, sequences: Sequence[np.ndarray], window_frames: int, stride: int = 100
+        self,
+        sequences: Sequence[np.ndarray],
+        window_frames: int,
+        stride: int = 100,
+        first_frame: int = SKIP_FRAMES,
     ) -> None:
         self.sequences = [torch.from_numpy(np.ascontiguousarray(s)) for s in sequences]
         self.window_frames = window_frames
         self.starts = [
             (k, start)
             for k, sequence in enumerate(sequences)
-            for start in range(SKIP_FRAMES, len(sequence) - window_frames + 1, stride)
+            for start in range(first_frame, len(sequence) - window_frames + 1, stride)
         ]
         if not self.starts:
             raise DataError(
-                f"no training recording has the {SKIP_FRAMES + window_frames} frames at 25 fps "
+                f"no training recording has the {first_frame + window_frames} frames at 25 fps "
                 "a window needs"
             )
 
@@ -111,7 +136,9 @@ class EpochWindows(IterableDataset):
     """The prior-work training set (:class:`StridedWindows`) in epochs, each in a fresh
     random order, as their code served it: batch ``k`` is batch ``k % E`` of epoch
     ``k // E`` (``E`` = :attr:`batches_per_epoch`; an epoch's last batch is short when the
-    windows do not divide evenly, as theirs was), the epoch's order a permutation drawn from
+    windows do not divide evenly, as theirs was, or dropped with ``drop_last``, as later
+    work's loaders do), each window reversed in time with ``time_reversal``
+    (:func:`reverse_some`), the epoch's order a permutation drawn from
     ``(seed, epoch)`` alone. Batch ``k`` is thus a pure function of ``(seed, k)``, as in
     :class:`TrainingWindows`: a run resumed mid-epoch trains on what the uninterrupted run
     would have."""
@@ -124,11 +151,20 @@ class EpochWindows(IterableDataset):
         batch_size: int,
         seed: int,
         start_step: int = 0,
+        first_frame: int = SKIP_FRAMES,
+        drop_last: bool = False,
+        time_reversal: float = 0.0,
     ) -> None:
         super().__init__()
-        self.windows = StridedWindows(sequences, window_frames, stride)
+        self.windows = StridedWindows(sequences, window_frames, stride, first_frame)
         self.batch_size, self.seed, self.start_step = batch_size, seed, start_step
-        self.batches_per_epoch = -(-len(self.windows) // batch_size)
+        self.time_reversal = time_reversal
+        if drop_last and len(self.windows) < batch_size:
+            raise DataError(
+                f"{len(self.windows)} training windows do not fill one batch of {batch_size}"
+            )
+        full, short = divmod(len(self.windows), batch_size)
+        self.batches_per_epoch = full + (1 if short and not drop_last else 0)
         self._order: tuple[int, np.ndarray] | None = None
 
     def order(self, epoch: int) -> np.ndarray:
@@ -141,7 +177,8 @@ class EpochWindows(IterableDataset):
     def batch(self, step: int) -> torch.Tensor:
         epoch, position = divmod(step, self.batches_per_epoch)
         chosen = self.order(epoch)[position * self.batch_size : (position + 1) * self.batch_size]
-        return torch.stack([self.windows[int(i)] for i in chosen])
+        batch = torch.stack([self.windows[int(i)] for i in chosen])
+        return reverse_some(batch, self.time_reversal, self.seed, step)
 
     def __iter__(self) -> Iterator[torch.Tensor]:
         worker = get_worker_info()

@@ -1,5 +1,5 @@
-"""A model seen through the protocol: standardised observed frames in, Euler poses (or
-joint positions) out, whatever space the model works in."""
+"""A model seen through the protocol: standardised observed frames in, Euler poses (or,
+for a model in 3D, joint positions) out, whatever space the model works in."""
 
 from __future__ import annotations
 
@@ -10,18 +10,21 @@ from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import FRAME_MS
 from motionlab.data.normalization import Normalization
 from motionlab.data.protocols import ALL_STRIDE, OFFICIAL
+from motionlab.data.skeleton import MOVING_JOINTS
 from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.errors import ConfigError
-from motionlab.evaluation.kinematics import euler_positions
-from motionlab.evaluation.protocol import EulerForecast, to_euler
-from motionlab.evaluation.spaces import euler_poses, to_model_space
+from motionlab.evaluation.kinematics import complete_skeleton, euler_positions
+from motionlab.evaluation.protocol import Forecast, to_euler
+from motionlab.evaluation.spaces import euler_poses, has_angles, to_model_space
 from motionlab.models.contract import device_of, space_of
 
 
-def euler_forecaster(model: nn.Module, normalization: Normalization) -> EulerForecast:
-    """Wrap a model so that it maps standardised observed frames to Euler poses, converting
-    to and from the space the model declares (:mod:`motionlab.models.contract`)."""
+def protocol_forecaster(model: nn.Module, normalization: Normalization) -> Forecast:
+    """Wrap a model so that it maps standardised observed frames to Euler poses (or, for
+    an ``xyz`` model, to its 22 joints' positions in mm), converting to and from the space
+    the model declares (:mod:`motionlab.models.contract`)."""
     space = space_of(model)
+    angles = has_angles(space)
     # models with weights get inputs in their dtype; parameter-free baselines keep the
     # conversion's float64, as the official baseline code computed
     weight = next(iter(model.parameters()), None)
@@ -30,9 +33,12 @@ def euler_forecaster(model: nn.Module, normalization: Normalization) -> EulerFor
         inputs = to_model_space(observed, space, normalization)
         if weight is not None:
             inputs = inputs.to(weight.dtype)
-        return euler_poses(model(inputs, frames), space, normalization)
+        predicted = model(inputs, frames)
+        if not angles:
+            return predicted.unflatten(-1, (len(MOVING_JOINTS), 3))
+        return euler_poses(predicted, space, normalization)
 
-    return forecast
+    return Forecast(forecast, angles)
 
 
 @torch.no_grad()
@@ -58,13 +64,22 @@ def forecast_positions(
         raise ConfigError(f"window={window}: {protocol} has windows 0..{count - 1} of {action}")
     windows = torch.from_numpy(data.test_windows(action, frames, protocol, stride))
     windows = windows[window : window + 1].to(device_of(model))
-    window = 0
-    observed = windows[:, :SOURCE_FRAMES]
-    predicted = euler_forecaster(model.eval(), data.normalization)(observed, frames)
-    truth = to_euler(windows, data.normalization)
-    positions = euler_positions(truth[window]).cpu()
-    return (
-        positions[:SOURCE_FRAMES],
-        positions[SOURCE_FRAMES:],
-        euler_positions(predicted[window]).cpu(),
-    )
+    return window_positions(model.eval(), windows, data.normalization)
+
+
+def window_positions(
+    model: nn.Module, windows: torch.Tensor, normalization: Normalization
+) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """Observed, true and predicted (32, 3) joint positions in mm of the first of
+    standardised ``windows``, for pictures; a 3D model's 22 joints are completed with the
+    truth's fixed joints and the joints that sit on others, as the MPJPE completes them."""
+    observed = windows[:1, :SOURCE_FRAMES]
+    forecast = protocol_forecaster(model, normalization)
+    predicted = forecast(observed, windows.shape[1] - SOURCE_FRAMES)[0]
+    positions = euler_positions(to_euler(windows[0], normalization))
+    future = positions[SOURCE_FRAMES:]
+    if forecast.angles:
+        predicted = euler_positions(predicted)
+    else:
+        predicted = complete_skeleton(predicted, future)
+    return positions[:SOURCE_FRAMES].cpu(), future.cpu(), predicted.cpu()

@@ -53,10 +53,10 @@ def euler_positions(poses: torch.Tensor, zero_global: bool = True) -> torch.Tens
     return positions_from_rotations(euler_to_rotmat(joints), poses[..., :3])
 
 
-def moving_joint_error(predicted: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
-    """Mean position error (mm) over the 22 moving joints: (..., 32, 3) x2 -> (...)."""
-    joints = list(MOVING_JOINTS)
-    difference = predicted[..., joints, :] - target[..., joints, :]
+def moving_joint_error(predicted_moving: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Mean position error (mm) over the 22 moving joints: (..., 22, 3) predicted moving
+    joints and (..., 32, 3) true joints -> (...)."""
+    difference = predicted_moving - target[..., list(MOVING_JOINTS), :].to(predicted_moving.dtype)
     return torch.linalg.vector_norm(difference, dim=-1).mean(dim=-1)
 
 
@@ -71,14 +71,22 @@ def field_mpjpe(predicted_moving: torch.Tensor, target: torch.Tensor) -> torch.T
     """
     dtype = torch.promote_types(predicted_moving.dtype, target.dtype)
     target = target.to(dtype)
-    completed = target.clone()
-    completed[..., list(MOVING_JOINTS), :] = predicted_moving.to(dtype)
+    completed = complete_skeleton(predicted_moving.to(dtype), target)
+    return torch.linalg.vector_norm(completed - target, dim=-1).mean(dim=-1)
+
+
+def complete_skeleton(predicted_moving: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """(..., 22, 3) predicted moving joints -> (..., 32, 3): written into a copy of the
+    truth's 32 joints, each joint that sits on another given that joint's prediction."""
+    completed = target.clone().to(predicted_moving.dtype)
+    completed[..., list(MOVING_JOINTS), :] = predicted_moving
     sitting, under = zip(*SITS_ON.items(), strict=True)
     completed[..., list(sitting), :] = completed[..., list(under), :]
-    return torch.linalg.vector_norm(completed - target, dim=-1).mean(dim=-1)
+    return completed
 
 
 def position_error(predicted: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     """Mean position error (mm) over the 22 moving joints of two Euler pose sequences,
     global translation and rotation removed first: (B, T, 99) x2 -> (B, T)."""
-    return moving_joint_error(euler_positions(predicted), euler_positions(target))
+    moving = euler_positions(predicted)[..., list(MOVING_JOINTS), :]
+    return moving_joint_error(moving, euler_positions(target))

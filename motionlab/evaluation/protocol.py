@@ -49,8 +49,18 @@ def to_euler(normalized: torch.Tensor, normalization: Normalization) -> torch.Te
     return poses_to_euler(normalization.denormalize(normalized[..., : normalization.width]))
 
 
-#: Observed standardised frames and a frame count -> predicted Euler poses.
-EulerForecast = Callable[[torch.Tensor, int], torch.Tensor]
+@dataclass(frozen=True)
+class Forecast:
+    """A model seen through the protocol: observed standardised frames and a frame count
+    -> its forecast, as Euler poses (N, T, 99) when ``angles``, else as the 22 moving
+    joints' positions (N, T, 22, 3) in mm (a model in 3D, scored by position errors only).
+    """
+
+    predict: Callable[[torch.Tensor, int], torch.Tensor]
+    angles: bool = True
+
+    def __call__(self, observed: torch.Tensor, frames: int) -> torch.Tensor:
+        return self.predict(observed, frames)
 
 
 @dataclass(frozen=True)
@@ -101,7 +111,7 @@ METRICS: dict[str, str] = {name: metric.suffix for name, metric in METRIC_REGIST
 
 
 def window_errors(
-    forecast_euler: EulerForecast,
+    forecast: Forecast,
     windows: Mapping[str, torch.Tensor],
     normalization: Normalization,
     source_frames: int = 50,
@@ -109,13 +119,13 @@ def window_errors(
 ) -> dict[str, dict[str, torch.Tensor]]:
     """Each window's error per predicted frame: {metric: {action: (windows, T)}}.
 
-    ``windows[action]`` is (N, source_frames + T, width) in model space;
-    ``forecast_euler(observed, T)`` returns (N, T, 99) Euler poses. Metrics: "euler" (the
-    paper's), "mm" (mean position error of the 22 moving joints) and "mpjpe" (the
-    field's 32-joint MPJPE), see :data:`METRIC_REGISTRY`. Kept per window so that two
-    models can be compared on the same windows (paired).
+    ``windows[action]`` is (N, source_frames + T, width) standardised. Metrics: "euler"
+    (the paper's; only for a forecast in angles), "mm" (mean position error of the 22
+    moving joints) and "mpjpe" (the field's 32-joint MPJPE), see :data:`METRIC_REGISTRY`.
+    Kept per window so that two models can be compared on the same windows (paired).
     """
-    errors: dict[str, dict[str, torch.Tensor]] = {metric: {} for metric in METRICS}
+    scored = [m for m in METRICS if forecast.angles or m != "euler"]
+    errors: dict[str, dict[str, torch.Tensor]] = {metric: {} for metric in scored}
     if not windows:
         return errors
     # one forecast for every action's windows together (the model reads its weights once
@@ -123,28 +133,31 @@ def window_errors(
     actions = list(windows)
     stacked = torch.cat([windows[a] for a in actions])
     observed, future = stacked[:, :source_frames], stacked[:, source_frames:]
-    predicted = torch.cat([forecast_euler(part, future.shape[1]) for part in observed.split(chunk)])
+    predicted = torch.cat([forecast(part, future.shape[1]) for part in observed.split(chunk)])
     target = to_euler(future, normalization)
     sizes = [len(windows[a]) for a in actions]
     pairs = zip(actions, predicted.split(sizes), target.split(sizes), strict=True)
     for action, action_predicted, action_target in pairs:
-        errors["euler"][action] = euler_error(action_predicted, action_target)
-        predicted_joints = euler_positions(action_predicted)
         true_joints = euler_positions(action_target)
-        errors["mm"][action] = moving_joint_error(predicted_joints, true_joints)
-        errors["mpjpe"][action] = field_mpjpe(predicted_joints[..., MOVING_JOINTS, :], true_joints)
+        if forecast.angles:
+            errors["euler"][action] = euler_error(action_predicted, action_target)
+            moving = euler_positions(action_predicted)[..., list(MOVING_JOINTS), :]
+        else:
+            moving = action_predicted
+        errors["mm"][action] = moving_joint_error(moving, true_joints)
+        errors["mpjpe"][action] = field_mpjpe(moving, true_joints)
     return errors
 
 
 def evaluate_windows(
-    forecast_euler: EulerForecast,
+    forecast: Forecast,
     windows: Mapping[str, torch.Tensor],
     normalization: Normalization,
     source_frames: int = 50,
 ) -> dict[str, dict[str, torch.Tensor]]:
     """The protocol's numbers: the mean over windows of :func:`window_errors`,
     {metric: {action: (T,)}}."""
-    return mean_over_windows(window_errors(forecast_euler, windows, normalization, source_frames))
+    return mean_over_windows(window_errors(forecast, windows, normalization, source_frames))
 
 
 def mean_over_windows(

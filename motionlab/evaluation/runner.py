@@ -14,14 +14,14 @@ from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import FPS, FRAME_MS, TEST_SUBJECT
 from motionlab.data.protocols import ALL_STRIDE, OFFICIAL, get_protocol
 from motionlab.data.windows import SOURCE_FRAMES
-from motionlab.evaluation.forecast import euler_forecaster
+from motionlab.evaluation.forecast import protocol_forecaster
 from motionlab.evaluation.intervals import Bootstrap, average_interval, mean_interval
 from motionlab.evaluation.protocol import (
     METRIC_REGISTRY,
     METRICS,
     MIN_GT_STD,
     REPORT_MS,
-    EulerForecast,
+    Forecast,
     frame_of_ms,
     mean_over_windows,
     pick_ms,
@@ -78,7 +78,7 @@ def evaluate_model(
     model.eval()
     device = device_of(model)
     reported = [m for m in ms if m <= horizon_ms]
-    forecast = euler_forecaster(model, data.normalization)
+    forecast = protocol_forecaster(model, data.normalization)
     results: dict[str, Any] = {
         "model": name or model_name(model),
         "source": data.source,
@@ -92,13 +92,13 @@ def evaluate_model(
         },
     }
     first = results["protocols"][protocols[0]]
-    results.update({key: first[key] for key in REPEATED})
+    results.update({key: first[key] for key in REPEATED if key in first})
     # per-frame curves (for the figures) at the top level only, of the first protocol
     per_frame = [f"per_frame{suffix}" for suffix in METRICS.values()]
-    results.update({key: first[key] for key in per_frame})
+    results.update({key: first[key] for key in per_frame if key in first})
     for scored in results["protocols"].values():
         for key in per_frame:
-            del scored[key]
+            scored.pop(key, None)
     results["evaluated_actions"] = list(data.evaluable_actions)
     results["missing_actions"] = list(data.missing_actions)
     results["missing_recordings"] = [s.relpath for s in data.missing]
@@ -106,7 +106,7 @@ def evaluate_model(
 
 
 def score_protocol(
-    forecast: EulerForecast,
+    forecast: Forecast,
     data: MotionData,
     protocol: str,
     frames: int,
@@ -134,6 +134,8 @@ def score_protocol(
         "intervals": {},
     }
     for metric, suffix in METRICS.items():
+        if metric not in per_window:  # not defined for this model (Euler angles of a 3D one)
+            continue
         picked = {action: pick_ms(curve, reported) for action, curve in curves[metric].items()}
         scored["actions" + suffix] = {
             a: {str(m): v for m, v in p.items()} for a, p in picked.items()

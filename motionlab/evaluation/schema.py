@@ -67,7 +67,9 @@ class ProtocolScores:
     intervals: dict[str, dict[str, dict[str, list[float]]]] | None = _field(
         "metric -> action or 'average' -> ms -> [low, high] of the bootstrap interval", dict
     )
-    actions: PerAction = _field("action -> ms -> mean Euler-angle error", dict, required=True)
+    actions: PerAction | None = _field(
+        "action -> ms -> mean Euler-angle error (absent for a model in 3D: no angles)", dict
+    )
     average: dict[str, float] | None = _field(
         "ms -> the mean of ``actions`` over the evaluated actions ({} with none)", dict
     )
@@ -111,7 +113,11 @@ class ProtocolScores:
 
     @classmethod
     def from_dict(cls, data: Any, where: str) -> ProtocolScores:
-        return cls(**_parse(cls, data, where))
+        scores = cls(**_parse(cls, data, where))
+        if not scores.scored_metrics():
+            names = ", ".join(repr("actions" + suffix) for suffix in METRICS.values())
+            raise ResultsError(f"{where}: not a motionlab results file (none of {names})")
+        return scores
 
     def to_dict(self) -> dict[str, Any]:
         return _unparse(self)

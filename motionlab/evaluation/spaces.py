@@ -1,8 +1,8 @@
 """Moving frames between the standardised data and the space a forecaster works in.
 
 The data module serves standardised exp-map windows (plus label columns); a forecaster
-declares the space it reads and writes (``normalized``, ``expmap`` or ``euler``, see
-:mod:`motionlab.models.contract`). Training and evaluation both convert with these two
+declares the space it reads and writes (``normalized``, ``expmap``, ``euler`` or ``xyz``,
+see :mod:`motionlab.models.contract`). Training and evaluation both convert with these
 functions, so a model is never trained in one space and scored in another.
 """
 
@@ -11,7 +11,10 @@ from __future__ import annotations
 import torch
 
 from motionlab.data.normalization import Normalization
+from motionlab.data.skeleton import MOVING_JOINTS
+from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
+from motionlab.evaluation.kinematics import euler_positions, expmap_positions
 from motionlab.models.contract import Space
 
 
@@ -22,13 +25,32 @@ def to_model_space(
     if space == "normalized":
         return normalized
     raw = normalization.denormalize(normalized[..., : normalization.width])
+    if space == "xyz":
+        joints = expmap_positions(raw)[..., list(MOVING_JOINTS), :]
+        return joints.flatten(-2).to(normalized.dtype)
     return raw if space == "expmap" else poses_to_euler(raw)
+
+
+def has_angles(space: Space) -> bool:
+    """Whether frames in ``space`` give Euler angles (all but ``xyz``)."""
+    return space != "xyz"
 
 
 def euler_poses(frames: torch.Tensor, space: Space, normalization: Normalization) -> torch.Tensor:
     """Frames in ``space`` -> raw Euler poses (99 columns), what the protocol compares."""
+    if space == "xyz":
+        raise ConfigError("an xyz model gives joint positions, not the Euler angles asked for")
     if space == "euler":
         return frames
     if space == "normalized":
         frames = normalization.denormalize(frames[..., : normalization.width])
     return poses_to_euler(frames)
+
+
+def moving_joint_positions(
+    frames: torch.Tensor, space: Space, normalization: Normalization
+) -> torch.Tensor:
+    """Frames in ``space`` -> (..., 22, 3) positions in mm of the moving joints."""
+    if space == "xyz":
+        return frames.unflatten(-1, (len(MOVING_JOINTS), 3))
+    return euler_positions(euler_poses(frames, space, normalization))[..., list(MOVING_JOINTS), :]

@@ -33,6 +33,12 @@ Constructor
       exponential maps), no label.
     - ``"euler"``: the same 99 columns as Euler angles (the protocol's metric space),
       no label.
+    - ``"xyz"``: 3D positions in millimetres of the 22 joints that move once global
+      motion is removed (``motionlab.data.skeleton.MOVING_JOINTS``, in that order, x y z
+      each: 66 columns), by forward kinematics of the release's skeleton with the global
+      translation and root rotation zeroed, as later work (siMLPe, HisRepItself, ...)
+      computes them. An xyz model is scored by the position errors (MPJPE) only: the
+      Euler-angle error needs angles it does not give.
 
 ``trainable`` (default: whether the model has parameters that require gradients)
     ``False`` means nothing to learn: ``motionlab.train`` evaluates it straight away.
@@ -48,6 +54,11 @@ and frame, in the model's space)
     A model with its own training objective gets each whole training window, (B, frames,
     input_size) in its space, and returns the loss to minimise, instead of the
     forecast-the-last-frames loss above (the next-frame prior-work models use it).
+
+``weights`` (an optional config key: ``model.weights=path``)
+    Weights trained elsewhere, loaded once the model is built
+    (:mod:`motionlab.models.weights`: weights only, no pickled code); a model whose
+    parameter names differ from the file's defines ``adapt_state_dict(state)`` to map them.
 
 Checkpoints hold the model's config (``_target_`` and its keys) and the state dict,
 together with the data's standardised width (from which ``input_size`` follows), the
@@ -69,10 +80,14 @@ from torch import nn
 from torch.nn import functional as F
 
 from motionlab.data.h36m import NUM_COLUMNS
+from motionlab.data.skeleton import MOVING_JOINTS
 from motionlab.errors import ConfigError
+from motionlab.models.weights import load_weights
 
-Space = Literal["normalized", "expmap", "euler"]
-SPACES: tuple[str, ...] = ("normalized", "expmap", "euler")
+Space = Literal["normalized", "expmap", "euler", "xyz"]
+SPACES: tuple[str, ...] = ("normalized", "expmap", "euler", "xyz")
+#: Columns of an ``xyz`` frame: the 22 moving joints x (x, y, z).
+XYZ_COLUMNS = 3 * len(MOVING_JOINTS)
 
 
 class Forecaster(nn.Module):
@@ -110,7 +125,9 @@ def space_of(target: Any) -> Space:
 
 def input_size_for(space: Space, normalized_width: int) -> int:
     """Columns of a frame in ``space``, given the standardised data's width."""
-    return normalized_width if space == "normalized" else NUM_COLUMNS
+    if space == "normalized":
+        return normalized_width
+    return XYZ_COLUMNS if space == "xyz" else NUM_COLUMNS
 
 
 def is_trainable(model: nn.Module) -> bool:
@@ -155,6 +172,8 @@ def build_forecaster(
     target = config.get("_target_")
     if not target:
         raise ConfigError("model._target_ is not set: name the forecaster's class or factory")
+    config = dict(config)
+    weights = config.pop("weights", None)
     hydra_log = logging.getLogger("hydra.utils")  # it logs the failure we report in one line
     was_disabled, hydra_log.disabled = hydra_log.disabled, True
     try:
@@ -171,6 +190,8 @@ def build_forecaster(
     input_size = input_size_for(declared, normalized_width)
     extra: dict[str, Any] = {}
     if _accepts(factory, "raw_columns"):
+        if declared == "xyz":
+            raise ConfigError(f"model={target} asks for raw_columns, which xyz frames lack")
         if declared != "normalized":
             raw_columns = range(NUM_COLUMNS)
         elif raw_columns is None:
@@ -196,4 +217,6 @@ def build_forecaster(
             f"model._target_={target} declares space {declared!r} but built a model in "
             f"{space_of(model)!r}: set the same `space` on the factory as on the model"
         )
+    if weights:
+        load_weights(model, weights)
     return model, input_size

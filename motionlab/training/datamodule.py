@@ -41,6 +41,9 @@ class MotionDataModule(L.LightningDataModule):
         windows: str,
         window_frames: int | None,
         window_stride: int,
+        first_frame: int,
+        drop_last: bool,
+        time_reversal: float,
         both_phases: bool,
         train_subjects: list[int] | tuple[int, ...],
         horizon_ms: int | None = None,
@@ -72,7 +75,10 @@ class MotionDataModule(L.LightningDataModule):
         if window_frames is None and horizon_ms is not None:
             window_frames = SOURCE_FRAMES + horizon_ms // FRAME_MS
         self.window_frames = window_frames
-        self.window_stride = window_stride
+        self.window_stride, self.first_frame = window_stride, first_frame
+        self.drop_last, self.time_reversal = drop_last, float(time_reversal)
+        if not 0.0 <= self.time_reversal <= 1.0:
+            raise ConfigError(f"data.time_reversal={time_reversal}: a probability, 0..1")
         self.train_subjects = tuple(int(s) for s in train_subjects)
         self.data: MotionData | None = None
 
@@ -124,6 +130,7 @@ class MotionDataModule(L.LightningDataModule):
             start_step=start_step,
             rank=trainer.global_rank if trainer is not None else 0,
             world_size=trainer.world_size if trainer is not None else 1,
+            time_reversal=self.time_reversal,
         )
         return DataLoader(
             stream, batch_size=None, num_workers=self.num_workers, persistent_workers=False
@@ -138,6 +145,9 @@ class MotionDataModule(L.LightningDataModule):
             self.batch_size,
             self.seed,
             start_step,
+            first_frame=self.first_frame,
+            drop_last=self.drop_last,
+            time_reversal=self.time_reversal,
         )
 
     def val_dataloader(self) -> DataLoader:

@@ -11,9 +11,8 @@ from hydra.utils import instantiate
 from motionlab.data.normalization import Normalization
 from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.drawing.poses import skeleton_strip
-from motionlab.evaluation.forecast import euler_forecaster
-from motionlab.evaluation.kinematics import euler_positions
-from motionlab.evaluation.protocol import REPORT_MS, evaluate_windows, pick_ms, to_euler
+from motionlab.evaluation.forecast import protocol_forecaster, window_positions
+from motionlab.evaluation.protocol import REPORT_MS, evaluate_windows, pick_ms
 from motionlab.evaluation.spaces import to_model_space
 from motionlab.models.contract import build_forecaster, model_loss, space_of
 
@@ -85,21 +84,13 @@ class MotionForecaster(L.LightningModule):
 
     def validation_step(self, batch: dict[str, Any], batch_idx: int) -> None:
         """One action's 8 official windows, always forecast from the model's own output."""
-        forecast = euler_forecaster(self.model, self.normalization)
+        forecast = protocol_forecaster(self.model, self.normalization)
         curves = evaluate_windows(forecast, {batch["action"]: batch["windows"]}, self.normalization)
         for metric, per_action in curves.items():
             self._val_errors.setdefault(metric, {}).update(per_action)
         if batch_idx == 0 and self.hparams.log_strip:
-            self._strip = (batch["action"], self._first_window_positions(batch["windows"]))
-
-    def _first_window_positions(self, windows: torch.Tensor):
-        """Observed, true and predicted joint positions of one window, for the picture."""
-        observed = windows[:1, :SOURCE_FRAMES]
-        predicted = euler_forecaster(self.model, self.normalization)(
-            observed, windows.shape[1] - SOURCE_FRAMES
-        )
-        truth = euler_positions(to_euler(windows[:1], self.normalization))[0].cpu()
-        return truth[:SOURCE_FRAMES], truth[SOURCE_FRAMES:], euler_positions(predicted)[0].cpu()
+            strip = window_positions(self.model, batch["windows"], self.normalization)
+            self._strip = (batch["action"], strip)
 
     def on_validation_epoch_end(self) -> None:
         """Log every action x horizon and the averages: val/... (Euler), val_mm/... (3D)."""
@@ -117,6 +108,8 @@ class MotionForecaster(L.LightningModule):
             self.log_dict(metrics, on_step=False, on_epoch=True)
         if "val/average/400ms" in metrics:
             self.log("val_avg_400ms", metrics["val/average/400ms"], prog_bar=True)
+        elif "val_mpjpe/average/400ms" in metrics:  # a model in 3D: no Euler angles
+            self.log("val_mpjpe_400ms", metrics["val_mpjpe/average/400ms"], prog_bar=True)
         self._val_errors = {}
         self._log_strip()
 

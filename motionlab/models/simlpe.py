@@ -1,0 +1,196 @@
+"""siMLPe (Guo et al., WACV 2023): an all-MLP forecaster of 3D joint positions.
+
+The architecture, as its authors' code builds it: the 50 observed frames (22 joints x xyz,
+in metres inside the model) go through a full orthonormal DCT along time, a spatial
+``Linear(66, 66)``, ``blocks`` residual blocks ``x + LN(TemporalFC_50->50(x))`` (the layer
+norm over the 66 features at each of the 50 coefficients, with a per-feature scale and
+shift; no activation anywhere), a spatial ``Linear(66, 66)``, and the inverse DCT. The first
+``output_frames`` frames, plus the last observed frame, are the forecast; longer forecasts
+slide the input window over the model's own output, ``output_frames`` at a time.
+
+Two implementations compute the same numbers from the same parameters:
+
+- ``"reference"``: the authors' layout, (batch, features, time), the layer norm written out
+  elementwise over the middle axis, as their modules compute it; the plain baseline.
+- ``"fast"``: the activations kept as (time, batch x features), so that each temporal FC
+  is one matrix product over every window and feature at once (bias folded in), each layer
+  norm runs over contiguous rows in PyTorch's native kernel, and only the output frames of
+  the inverse DCT are computed. ``benchmarks/simlpe_step.py`` measures the two.
+
+The block stack is stored stacked (one tensor per kind of weight, ``blocks`` long), which
+both implementations index; :meth:`SiMLPe.adapt_state_dict` maps the authors' released
+state dict (its block stack named ``motion_transformer.transformer.N``, or the model
+code's ``motion_mlp.mlps.N``) onto it.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping
+from typing import Literal
+
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from motionlab.errors import ConfigError
+from motionlab.models.contract import Forecaster
+
+Impl = Literal["fast", "reference"]
+IMPLS: tuple[str, ...] = ("fast", "reference")
+#: Positions come in and go out in millimetres (the contract's xyz unit); the authors'
+#: model and loss work in metres.
+MM_PER_M = 1000.0
+#: The layer norm's epsilon, as the authors' modules.
+EPS = 1e-5
+
+
+def dct_matrix(frames: int) -> torch.Tensor:
+    """The orthonormal DCT-II matrix (frames x frames), float64: row k is frequency k, so
+    ``dct @ x`` transforms along time and its transpose inverts it."""
+    k = torch.arange(frames, dtype=torch.float64)[:, None]
+    i = torch.arange(frames, dtype=torch.float64)[None, :]
+    matrix = torch.cos(math.pi * (i + 0.5) * k / frames) * math.sqrt(2.0 / frames)
+    matrix[0] /= math.sqrt(2.0)
+    return matrix
+
+
+class SiMLPe(Forecaster):
+    """siMLPe on the 22 moving joints' positions (``space = "xyz"``, mm)."""
+
+    space = "xyz"
+
+    def __init__(
+        self,
+        input_size: int,
+        observed_frames: int = 50,
+        output_frames: int = 10,
+        blocks: int = 48,
+        impl: Impl = "fast",
+    ) -> None:
+        super().__init__()
+        if impl not in IMPLS:
+            raise ConfigError(f"model.impl={impl}: choose one of {', '.join(IMPLS)}")
+        if not 0 < output_frames <= observed_frames:
+            raise ConfigError(
+                f"model.output_frames={output_frames}: needs 1..{observed_frames} "
+                "(the inverse DCT gives at most the observed frames)"
+            )
+        self.features, self.frames, self.output_frames = input_size, observed_frames, output_frames
+        self.impl = impl
+        self.fc_in = nn.Linear(input_size, input_size)
+        self.fc_out = nn.Linear(input_size, input_size)
+        # the block stack, stacked: temporal FC weight/bias, layer-norm scale/shift
+        self.temporal_weight = nn.Parameter(torch.empty(blocks, observed_frames, observed_frames))
+        self.temporal_bias = nn.Parameter(torch.zeros(blocks, observed_frames))
+        self.norm_scale = nn.Parameter(torch.ones(blocks, input_size))
+        self.norm_shift = nn.Parameter(torch.zeros(blocks, input_size))
+        # the authors' initialisation: Xavier-uniform with gain 1e-8 for the blocks' FCs and
+        # the output FC (each block and the whole net start near the identity), bias zero
+        for block in self.temporal_weight:
+            nn.init.xavier_uniform_(block, gain=1e-8)
+        nn.init.xavier_uniform_(self.fc_out.weight, gain=1e-8)
+        nn.init.zeros_(self.fc_out.bias)
+        self.register_buffer("dct", dct_matrix(observed_frames).float(), persistent=False)
+
+    @property
+    def name(self) -> str:
+        return "siMLPe"
+
+    @property
+    def blocks(self) -> int:
+        return self.temporal_weight.shape[0]
+
+    def forward(
+        self, observed: torch.Tensor, future_frames: int, targets: torch.Tensor | None = None
+    ) -> torch.Tensor:
+        """(B, observed_frames, 66) mm -> (B, future_frames, 66) mm, ``output_frames`` per
+        pass, each pass reading the latest ``observed_frames`` frames (its own included)."""
+        window = observed[:, -self.frames :] / MM_PER_M
+        passes = []
+        for _ in range(math.ceil(future_frames / self.output_frames)):
+            predicted = self.one_pass(window)
+            passes.append(predicted)
+            window = torch.cat([window[:, self.output_frames :], predicted], dim=1)
+        return torch.cat(passes, dim=1)[:, :future_frames] * MM_PER_M
+
+    def one_pass(self, window: torch.Tensor) -> torch.Tensor:
+        """(B, observed_frames, 66) metres -> the next ``output_frames`` frames, metres."""
+        offsets = self._fast(window) if self.impl == "fast" else self._reference(window)
+        return offsets + window[:, -1:]
+
+    def _reference(self, window: torch.Tensor) -> torch.Tensor:
+        """The authors' layout: (B, features, time) through the blocks."""
+        coefficients = torch.matmul(self.dct, window)  # (B, T, D)
+        x = self.fc_in(coefficients).transpose(1, 2)  # (B, D, T)
+        for block in range(self.blocks):
+            y = F.linear(x, self.temporal_weight[block], self.temporal_bias[block])
+            mean = y.mean(dim=1, keepdim=True)
+            variance = ((y - mean) ** 2).mean(dim=1, keepdim=True)
+            y = (y - mean) / (variance + EPS).sqrt()
+            scale, shift = self.norm_scale[block][:, None], self.norm_shift[block][:, None]
+            x = x + y * scale + shift
+        y = self.fc_out(x.transpose(1, 2))  # (B, T, D)
+        return torch.matmul(self.dct.T, y)[:, : self.output_frames]
+
+    def _fast(self, window: torch.Tensor) -> torch.Tensor:
+        """(time, batch x features) through the blocks: one product per temporal FC."""
+        batch, frames, features = window.shape
+        columns = batch * features
+        time_major = window.transpose(0, 1).reshape(frames, columns)
+        x = self.fc_in((self.dct @ time_major).view(frames, batch, features))
+        for block in range(self.blocks):
+            y = torch.addmm(
+                self.temporal_bias[block][:, None],
+                self.temporal_weight[block],
+                x.view(frames, columns),
+            ).view(frames, batch, features)
+            x = x + F.layer_norm(
+                y, (features,), self.norm_scale[block], self.norm_shift[block], EPS
+            )
+        y = self.fc_out(x).view(frames, columns)
+        out = self.dct.T[: self.output_frames] @ y
+        return out.view(self.output_frames, batch, features).transpose(0, 1)
+
+    def loss(self, predicted: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+        """The authors' objective, in metres: the mean per-joint L2 distance over the output
+        frames plus the same of the frame-to-frame differences (weight 1)."""
+        predicted = predicted.unflatten(-1, (-1, 3)) / MM_PER_M
+        targets = targets.unflatten(-1, (-1, 3)) / MM_PER_M
+        position = torch.linalg.vector_norm(predicted - targets, dim=-1).mean()
+        velocity = torch.linalg.vector_norm(
+            predicted.diff(dim=1) - targets.diff(dim=1), dim=-1
+        ).mean()
+        return position + velocity
+
+    @classmethod
+    def adapt_state_dict(cls, state: Mapping[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        """The authors' state dict (``motion_fc_in``, ``motion_fc_out`` and the block stack,
+        ``motion_transformer.transformer.N.*`` or ``motion_mlp.mlps.N.*``) in this module's
+        names; any other state dict is returned as it is."""
+        block_key = re.compile(r"^motion_(?:transformer\.transformer|mlp\.mlps)\.(\d+)\.(.+)$")
+        if not any(block_key.match(k) for k in state):
+            return dict(state)
+        parts: dict[str, dict[int, torch.Tensor]] = {}
+        adapted: dict[str, torch.Tensor] = {}
+        own = {
+            "fc0.fc.weight": "temporal_weight",
+            "fc0.fc.bias": "temporal_bias",
+            "norm0.alpha": "norm_scale",
+            "norm0.beta": "norm_shift",
+        }
+        for key, value in state.items():
+            match = block_key.match(key)
+            name = own.get(match.group(2)) if match else None
+            if match and name:
+                # the FC weight is (T, T); the rest are vectors, the norm's stored (1, D, 1)
+                vector = value if name == "temporal_weight" else value.reshape(-1)
+                parts.setdefault(name, {})[int(match.group(1))] = vector
+            elif key.startswith("motion_fc_"):
+                adapted[key.replace("motion_fc_", "fc_", 1)] = value
+            else:
+                adapted[key] = value  # left for load_state_dict to name
+        for name, by_index in parts.items():
+            adapted[name] = torch.stack([by_index[i] for i in sorted(by_index)])
+        return adapted
