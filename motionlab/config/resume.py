@@ -59,9 +59,13 @@ def resumed(cfg: DictConfig) -> DictConfig:
     if run is None:  # a bare checkpoint: the command line says what it is
         return cfg
     saved = OmegaConf.load(run / ".hydra" / "config.yaml")
+    typed = []  # the resumable keys this command line sets: only these change
     for override in _task_overrides():
         key = override.split("=", 1)[0].lstrip("+~")
-        if key in RESUMABLE or key.startswith("hydra."):
+        if key in RESUMABLE:
+            typed.append(key)
+            continue
+        if key.startswith("hydra."):
             continue
         if _value(cfg, key) != _value(saved, key):
             raise ConfigError(
@@ -69,9 +73,8 @@ def resumed(cfg: DictConfig) -> DictConfig:
                 f"{key} cannot change; what may: {', '.join(RESUMABLE)}"
             )
     with open_dict(saved):
-        for key in RESUMABLE:
-            if OmegaConf.select(cfg, key, default="__absent__") != "__absent__":
-                OmegaConf.update(saved, key, OmegaConf.select(cfg, key), merge=False)
+        for key in typed:
+            OmegaConf.update(saved, key, OmegaConf.select(cfg, key), merge=False)
         saved.ckpt_path = str(checkpoint)
         saved.paths.run_dir = str(run)
     remove_empty_run_folder()  # this command's own folder: the run goes on in ``run``
