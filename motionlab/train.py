@@ -63,6 +63,7 @@ def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
         optim=OmegaConf.to_container(cfg.optim, resolve=True),
         row=row_of(cfg),
     )
+    datamodule.serve_space(module.space)
     return datamodule, module
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 import lightning as L
+import numpy as np
 import torch
 from torch.utils.data import DataLoader
 
@@ -19,10 +20,13 @@ from motionlab.data.sampling import EpochWindows, TrainingWindows
 from motionlab.data.synthetic import cached_synthetic_release
 from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.errors import ConfigError
+from motionlab.evaluation.spaces import to_model_space
+from motionlab.models.contract import Space
 
 
 class MotionDataModule(L.LightningDataModule):
-    """Serves the seeded training stream and the 8 official windows per action.
+    """Serves the seeded training stream (in the model's space) and the 8 official
+    windows per action (standardised, as every evaluation reads them).
 
     Every data option is required (``conf/data/`` holds their values and says why); the
     training run's own keys (``batch_size``, ``seed``, ``num_workers``, ``eval_horizon_ms``)
@@ -81,6 +85,28 @@ class MotionDataModule(L.LightningDataModule):
             raise ConfigError(f"data.time_reversal={time_reversal}: a probability, 0..1")
         self.train_subjects = tuple(int(s) for s in train_subjects)
         self.data: MotionData | None = None
+        #: the space training windows are served in (:meth:`serve_space`)
+        self.space: Space = "normalized"
+        self._sequences: tuple[Space, list[np.ndarray]] | None = None
+
+    def serve_space(self, space: Space) -> None:
+        """Serve training windows in ``space``, the model's: every training sequence is
+        converted once (forward kinematics of every frame for an ``xyz`` model), not every
+        batch."""
+        self.space = space
+
+    def training_sequences(self) -> list[np.ndarray]:
+        """The training sequences in :attr:`space`, converted on first use and kept."""
+        if self._sequences is None or self._sequences[0] != self.space:
+            data = self.load()
+            sequences = data.training_sequences()
+            if self.space != "normalized":
+                sequences = [
+                    to_model_space(torch.from_numpy(s), self.space, data.normalization).numpy()
+                    for s in sequences
+                ]
+            self._sequences = (self.space, sequences)
+        return self._sequences[1]
 
     @property
     def trained_on(self) -> str | list[str]:
@@ -123,7 +149,7 @@ class MotionDataModule(L.LightningDataModule):
                 windows, batch_size=None, num_workers=self.num_workers, persistent_workers=False
             )
         stream = TrainingWindows(
-            self.load().training_sequences(),
+            self.training_sequences(),
             self.window_frames,
             self.batch_size,
             self.seed,
@@ -139,7 +165,7 @@ class MotionDataModule(L.LightningDataModule):
     def epoch_windows(self, start_step: int = 0) -> EpochWindows:
         """The strided windows in epochs (``data.windows=strided``)."""
         return EpochWindows(
-            self.load().training_sequences(),
+            self.training_sequences(),
             self.window_frames,
             self.window_stride,
             self.batch_size,

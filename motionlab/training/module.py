@@ -13,7 +13,6 @@ from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.drawing.poses import skeleton_strip
 from motionlab.evaluation.forecast import protocol_forecaster, window_positions
 from motionlab.evaluation.protocol import REPORT_MS, evaluate_windows, pick_ms
-from motionlab.evaluation.spaces import to_model_space
 from motionlab.models.contract import build_forecaster, model_loss, space_of
 
 
@@ -51,7 +50,9 @@ class MotionForecaster(L.LightningModule):
         return self.model(observed, future_frames)
 
     def training_step(self, batch: torch.Tensor, batch_idx: int) -> torch.Tensor:
-        frames = to_model_space(batch, self.space, self.normalization).to(batch.dtype)
+        """``batch``: training windows in the model's space (the data module serves them so,
+        :meth:`MotionDataModule.serve_space`)."""
+        frames = batch
         own_loss = getattr(self.model, "training_loss", None)
         if callable(own_loss):  # a model with its own training objective (next-frame models)
             loss = own_loss(frames)
