@@ -39,7 +39,9 @@ def load_forecaster(cfg: DictConfig) -> EvaluationTarget:
             data.width,
             raw_columns=data.normalization.dims_to_use,
         )
-        return EvaluationTarget(model.to(cfg.device), data)
+        weights = cfg.model.get("weights")  # trained elsewhere: named after its file
+        name = f"{model_name(model)} ({Path(str(weights)).name})" if weights else None
+        return EvaluationTarget(model.to(cfg.device), data, name=name)
     module = load_checkpoint(to_absolute_path(str(cfg.ckpt)), cfg.device)
     actions = list(module.hparams.actions)
     # a partial, completed with objects (instantiate would turn them into configs)

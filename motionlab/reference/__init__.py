@@ -1,4 +1,5 @@
-"""The paper's published numbers (``martinez2017.csv``), the one typed-in source of them."""
+"""Published numbers, the one typed-in source of them: the paper's (``martinez2017.csv``)
+and later work's 3D averages (``field3d.csv``)."""
 
 from __future__ import annotations
 
@@ -34,3 +35,11 @@ def table_layout() -> dict[str, tuple[tuple[str, ...], tuple[str, ...]]]:
         if r["action"] not in actions:
             actions.append(r["action"])
     return {table: (tuple(n), tuple(a)) for table, (n, a) in layout.items()}
+
+
+@cache
+def published_field_3d() -> dict[str, dict[int, float]]:
+    """{row: {ms: MPJPE in mm}}: later work's published 15-action random256 averages."""
+    text = resources.files(__package__).joinpath("field3d.csv").read_text()
+    rows = csv.DictReader(line for line in text.splitlines() if not line.startswith("#"))
+    return {r.pop("row"): {int(ms): float(v) for ms, v in r.items()} for r in rows}

@@ -83,7 +83,7 @@ def gather(runs: list[Results]) -> dict[tuple[str, str], Cell]:
     cells: dict[tuple[str, str], Cell] = defaultdict(Cell)
     for results in runs:
         row, curves = paper_row(results), results.per_frame or {}
-        for action, values in results.first.actions.items():
+        for action, values in (results.first.actions or {}).items():  # none for a 3D model
             if not counts_for(results, action):
                 continue
             cell = cells[(row, action)]
@@ -172,7 +172,7 @@ class Evidence:
             absent = [r for r in missing if f"S{TEST_SUBJECT}/" not in r]
             if not absent:
                 continue
-            counted = [a for a in results.first.actions if counts_for(results, a)]
+            counted = [a for a in results.first.actions or {} if counts_for(results, a)]
             for action in [*counted, "average"]:
                 key = (row, action)
                 absent_training[key] = max(absent_training.get(key, 0), len(absent))

@@ -25,6 +25,8 @@ from motionlab.evaluation.intervals import (
 from motionlab.evaluation.protocol import METRIC_REGISTRY, METRICS
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
+from motionlab.reporting.field3d import METRIC as FIELD_METRIC
+from motionlab.reporting.field3d import field_section
 from motionlab.reporting.markdown import markdown_table
 
 log = logging.getLogger(__name__)
@@ -136,7 +138,7 @@ def protocol_sections(
     for protocol in protocols:
         for metric, shown in METRIC_REGISTRY.items():
             keys = sorted(k for k in cells if k[0] == protocol and k[1] == metric)
-            if not keys:
+            if not keys or metric == FIELD_METRIC:  # per action in its own section
                 continue
             ms = cells[keys[0]].ms
             actions = sorted({k[3] for k in keys})
@@ -168,16 +170,34 @@ def protocol_sections(
                             + [f"{mean[i]:.4f}", f"{bounds[0, i]:.4f}", f"{bounds[1, i]:.4f}"]
                             + [runs_count]
                         )
+            without = _rows_without_angles(cells, protocol) if metric == "euler" else []
+            shown_rows += [[row, "average", *("—" for _ in ms)] for row in without]
             lines += [*markdown_table(header, shown_rows), ""]
+            if without:
+                lines += ["—: a model in 3D positions; it has no Euler angles to score.", ""]
+    field_lines, field_rows = field_section(cells, average, protocols, bootstrap)
+    lines += field_lines
+    csv_rows += [[p, FIELD_METRIC, *rest] for p, *rest in field_rows[1:]]
     lines += ranking_section(average, protocols)
+    lines += ranking_section(average, protocols, FIELD_METRIC)
     return lines, csv_rows, average
 
 
-def ranking_section(average: dict, protocols: Sequence[str]) -> list[str]:
-    """The rows ordered by their average Euler error at ``RANKING_MS`` under each protocol,
+def _rows_without_angles(cells: dict, protocol: str) -> list[str]:
+    """The rows scored under ``protocol`` in 3D but not in Euler angles."""
+    rows_of = {m: {k[2] for k in cells if k[:2] == (protocol, m)} for m in METRICS}
+    return sorted(rows_of[FIELD_METRIC] - rows_of["euler"])
+
+
+def ranking_section(average: dict, protocols: Sequence[str], metric: str = "euler") -> list[str]:
+    """The rows ordered by their average ``metric`` at ``RANKING_MS`` under each protocol,
     with the neighbours whose intervals overlap, and whether the order holds."""
+    title = "Euler error" if metric == "euler" else METRIC_REGISTRY[metric].title
+    digits = 3 if metric == "euler" else 1
+    if not any(m == metric for _, m, _ in average):
+        return []
     lines = [
-        f"## Does the ranking hold? (average Euler error at {RANKING_MS} ms)",
+        f"## Does the ranking hold? (average {title} at {RANKING_MS} ms)",
         "",
         "Ranked: the rows whose averages are over the same, largest set of actions.",
         "",
@@ -185,8 +205,8 @@ def ranking_section(average: dict, protocols: Sequence[str]) -> list[str]:
     orders = {}
     for protocol in protocols:
         entries = []
-        for (p, metric, row), (ms, mean, bounds, covered) in average.items():
-            if p == protocol and metric == "euler" and RANKING_MS in ms:
+        for (p, scored, row), (ms, mean, bounds, covered) in average.items():
+            if p == protocol and scored == metric and RANKING_MS in ms:
                 i = ms.index(RANKING_MS)
                 entries.append((mean[i], row, bounds[:, i], covered))
         if not entries:
@@ -197,7 +217,10 @@ def ranking_section(average: dict, protocols: Sequence[str]) -> list[str]:
         entries = [e for e in entries if e[3] == largest]
         entries.sort(key=lambda e: (e[0], e[1]))
         orders[protocol] = [row for _, row, _, _ in entries]
-        ranked = " < ".join(f"{row} {m:.3f} [{b[0]:.3f}, {b[1]:.3f}]" for m, row, b, _ in entries)
+        ranked = " < ".join(
+            f"{row} {m:.{digits}f} [{b[0]:.{digits}f}, {b[1]:.{digits}f}]"
+            for m, row, b, _ in entries
+        )
         overlapping = [
             f"{a[1]} / {b[1]}"
             for a, b in zip(entries, entries[1:], strict=False)
