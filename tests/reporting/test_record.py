@@ -24,10 +24,14 @@ def test_every_recorded_run_says_how_it_was_made() -> None:
         results = json.loads(file.read_text())
         made = results["provenance"]
         assert len(made["commit"]) == 40 and made["dirty"] is False, file
-        assert made["command"].startswith("python -m motionlab.train"), file
+        trained = made["command"].startswith("python -m motionlab.train")
+        # weights trained elsewhere are scored by the evaluating command
+        assert trained or made["command"].startswith("python -m motionlab.evaluate"), file
         for key in ("device", "wall_s", "overrides", "started"):
             assert made[key] not in (None, ""), (file, key)
-        if results["step"]:  # trained rows: the record's budget
+        if results.get("step") and results["model"] == "siMLPe":  # its own recipe, in full
+            assert results["step"] == 40_000 and results["seed"] == 0, file
+        elif results.get("step"):  # the paper's trained rows: the record's budget
             assert results["step"] == 10_000 and made["precision"] == "bf16-mixed", file
             assert results["seed"] == 0, file
 
