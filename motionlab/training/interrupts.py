@@ -1,4 +1,4 @@
-"""Ctrl-C and SIGTERM stop a training run with its work kept.
+"""Ctrl-C, SIGTERM and a cluster's preemption notice stop a training run with its work kept.
 
 Without this, an interrupt loses every step since the last periodic checkpoint, and
 Lightning turns SIGTERM (what a scheduler sends) into a clean exit with status 0, so a
@@ -8,6 +8,12 @@ step, the callback writes ``last.ckpt`` (through the trainer's atomic checkpoint
 prints the command that resumes the run and ends the process with the shell's status
 for the signal (130 for SIGINT, 143 for SIGTERM). A second signal before that point
 stops at once, without the checkpoint.
+
+SIGUSR1 and SIGUSR2 are the notices a cluster sends before it stops a job (SLURM's
+``--signal``: submitit asks for SIGUSR2, Lightning's SLURM requeue for SIGUSR1). The same
+``last.ckpt`` is written at the end of the step, then the signal goes on to the handler
+that was there before (the launcher's requeue), and the run stops. A requeued job starts
+again in the same folder, where ``motionlab.train`` resumes from that ``last.ckpt``.
 """
 
 from __future__ import annotations
@@ -23,8 +29,12 @@ from typing import Any
 import lightning as L
 import torch
 
+#: A cluster's notices that a job is about to be stopped (absent on Windows).
+PREEMPTION: tuple[signal.Signals, ...] = tuple(
+    getattr(signal, name) for name in ("SIGUSR1", "SIGUSR2") if hasattr(signal, name)
+)
 #: The signals that stop a run with a checkpoint.
-SIGNALS: tuple[signal.Signals, ...] = (signal.SIGINT, signal.SIGTERM)
+SIGNALS: tuple[signal.Signals, ...] = (signal.SIGINT, signal.SIGTERM, *PREEMPTION)
 
 
 class TrainingInterrupted(SystemExit):
@@ -41,7 +51,8 @@ class TrainingInterrupted(SystemExit):
 
 class CheckpointOnInterrupt(L.Callback):
     """On SIGINT or SIGTERM during training: ``dirpath/last.ckpt`` at the current step,
-    one line with the resume command, exit status 130 or 143.
+    one line with the resume command, exit status 130 or 143; on a preemption notice the
+    same checkpoint, then the notice passed on to the handler it replaced.
 
     The handlers are in place from ``on_train_start`` to ``on_train_end`` (or the end of
     a failed fit), replacing Lightning's SIGTERM handler, whose exception would end the
@@ -113,6 +124,11 @@ class CheckpointOnInterrupt(L.Callback):
                 file=sys.stderr,
                 flush=True,
             )
+        if signum in PREEMPTION:  # the launcher requeues the job (it may exit right here)
+            previous = self._previous.get(signum)
+            self._restore()
+            if callable(previous):
+                previous(signum, None)
         raise TrainingInterrupted(signum)
 
 

@@ -1,0 +1,82 @@
+"""A cluster's preemption notice: last.ckpt at the current step, then the notice goes on
+to the launcher's own handler (its requeue), and the run stops."""
+
+from __future__ import annotations
+
+import os
+import signal
+from pathlib import Path
+
+import lightning as L
+import pytest
+import torch
+from torch.utils.data import DataLoader
+
+from motionlab.training.interrupts import CheckpointOnInterrupt, TrainingInterrupted
+from motionlab.training.module import MotionForecaster
+
+WIDTH = 6
+
+
+def tiny_module() -> MotionForecaster:
+    return MotionForecaster(
+        model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": 8},
+        data_width=WIDTH,
+        normalization={"mean": [0.0] * 99, "std": [1.0] * 99, "dims_to_use": list(range(WIDTH))},
+        actions=["walking"],
+        one_hot=False,
+        log_strip=False,
+        optim={"optimizer": {"_target_": "torch.optim.SGD", "_partial_": True, "lr": 0.01}},
+    )
+
+
+class SignalAt(L.Callback):
+    """Sends ``signum`` to this process as training step ``step`` starts."""
+
+    def __init__(self, signum: int, step: int) -> None:
+        self.signum, self.step = signum, step
+
+    def on_train_batch_start(self, trainer, pl_module, batch, batch_idx) -> None:
+        if trainer.global_step == self.step:
+            os.kill(os.getpid(), self.signum)
+
+
+@pytest.mark.skipif(not hasattr(signal, "SIGUSR2"), reason="no SIGUSR2 on this platform")
+def test_a_preemption_notice_checkpoints_then_reaches_the_launchers_handler(
+    tmp_path: Path,
+) -> None:
+    calls: list[tuple[int, int]] = []
+    trainer_step: dict[str, int] = {}
+
+    def launcher_requeue(signum, frame) -> None:  # what submitit's handler stands for
+        calls.append((signum, trainer_step["at"]))
+
+    before = signal.signal(signal.SIGUSR2, launcher_requeue)
+    try:
+        trainer = L.Trainer(
+            max_steps=20,
+            accelerator="cpu",
+            logger=False,
+            enable_checkpointing=False,
+            enable_progress_bar=False,
+            enable_model_summary=False,
+            limit_val_batches=0,
+            callbacks=[CheckpointOnInterrupt(str(tmp_path)), SignalAt(signal.SIGUSR2, 4)],
+        )
+
+        class Track(L.Callback):
+            def on_train_batch_end(self, trainer, *args) -> None:
+                trainer_step["at"] = trainer.global_step
+
+        trainer.callbacks.insert(0, Track())
+        torch.manual_seed(0)
+        batches = [torch.randn(4, 60, WIDTH) for _ in range(20)]
+        with pytest.raises(TrainingInterrupted) as stopped:
+            trainer.fit(tiny_module(), DataLoader(batches, batch_size=None))
+        assert stopped.value.code == 128 + signal.SIGUSR2
+        saved = torch.load(tmp_path / "last.ckpt", weights_only=False)
+        assert saved["global_step"] == 5  # the step the notice came in, finished
+        assert calls == [(signal.SIGUSR2, 5)]  # passed on once, after the checkpoint
+        assert signal.getsignal(signal.SIGUSR2) is launcher_requeue  # put back
+    finally:
+        signal.signal(signal.SIGUSR2, before)
