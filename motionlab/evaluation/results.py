@@ -43,12 +43,17 @@ SHOWN = {name: (m.title, f"5.{m.digits}f") for name, m in METRIC_REGISTRY.items(
 
 
 def format_tables(results: Results) -> str:
-    """Every protocol's tables (every metric's, one after the other)."""
-    return "\n\n".join(
-        format_table(results, name, metric)
-        for name, scores in results.protocols.items()
-        for metric in scores.scored_metrics()
-    )
+    """Every protocol's tables (every metric's, one after the other); for a model in 3D,
+    one line saying why the Euler-angle error is absent."""
+    tables = []
+    for name, scores in results.protocols.items():
+        if scores.actions is None:
+            tables.append(
+                f"{results.model}: {SHOWN['euler'][0]} ({protocol_name(name, scores)}): — "
+                "(a model in 3D positions: no angles to score)"
+            )
+        tables += [format_table(results, name, metric) for metric in scores.scored_metrics()]
+    return "\n\n".join(tables)
 
 
 def protocol_name(name: str, scores: ProtocolScores) -> str:

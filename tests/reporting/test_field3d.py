@@ -34,6 +34,7 @@ def test_a_3d_model_trains_loads_its_weights_and_is_reported(tmp_path: Path, cli
     [run] = [p.parent for p in (out / "train").rglob("results.json")]
     results = read_results(run / "results.json")
     assert results.step == 3 and results.first.actions is None  # no Euler angles
+    assert "Euler-angle error (srnn8): — (a model in 3D positions" in trained.stdout
     assert set(results.protocols) == {"srnn8", "random256"}
     assert results.protocols["random256"].average_mpjpe["1000"] > 0
 
