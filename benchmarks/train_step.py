@@ -4,6 +4,7 @@
     python benchmarks/train_step.py --device cuda   # on a GPU
     python benchmarks/train_step.py --lightning     # also time the LightningModule in a Trainer
     python benchmarks/train_step.py --compile       # also try torch.compile
+    python benchmarks/train_step.py --no-bf16       # fp32 only (a CPU without bf16 instructions)
 
 Variants: the plain nn.GRUCell loop a straightforward port writes (the reference for
 every ratio); the project's Seq2SeqGRU in fp32 (its default, fused GRU, and
@@ -207,6 +208,11 @@ def main() -> None:
     parser.add_argument("--lightning", action="store_true", help="also time the Trainer loop")
     parser.add_argument("--compile", action="store_true", help="also try torch.compile")
     parser.add_argument(
+        "--no-bf16",
+        action="store_true",
+        help="fp32 only (a CPU without bf16 instructions emulates bf16, 20x slower)",
+    )
+    parser.add_argument(
         "--compile-mode",
         default=None,
         help="torch.compile mode, e.g. reduce-overhead (CUDA graphs on a GPU)",
@@ -227,6 +233,8 @@ def main() -> None:
         ),
         ("motionlab Seq2SeqGRU, bf16 autocast", Seq2SeqGRU(width, hidden), bf16),
     ]
+    if args.no_bf16:
+        variants = [v for v in variants if v[2] is None]
     if args.compile:
         eager = Seq2SeqGRU(width, hidden).to(device)
         compiled = torch.compile(copy.deepcopy(eager), mode=args.compile_mode)
@@ -243,7 +251,8 @@ def main() -> None:
         for (name, _, autocast), seconds in zip(variants, times, strict=True)
     ]
     if args.lightning and device == "cpu":
-        for precision, dtype in (("32-true", torch.float32), ("bf16-mixed", bf16)):
+        precisions = [("32-true", torch.float32), *([] if args.no_bf16 else [("bf16-mixed", bf16)])]
+        for precision, dtype in precisions:
             seconds = time_lightning(width, hidden, args.batch, args.repeats + 5, precision)
             rows.append((f"MotionForecaster in a Trainer, {precision}", seconds, dtype))
 
