@@ -2,12 +2,23 @@
 
 from __future__ import annotations
 
+import contextlib
+import importlib
+import io
+import logging
 import os
+import random
+import runpy
+import signal
 import subprocess
 import sys
+import traceback
+import warnings
 from pathlib import Path
 
+import numpy as np
 import pytest
+import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
@@ -85,6 +96,105 @@ def run_module(
 def cli():
     """:func:`run_module`, for tests that drive the commands."""
     return run_module
+
+
+#: Lightning's loggers: in a new ``python -m`` process they are imported before anything
+#: configures logging, so each writes to stderr on its own handler instead of propagating.
+LIGHTNING_LOGGERS = ("lightning.pytorch", "lightning.fabric")
+
+
+def _exit_status(stop: SystemExit, stderr: io.StringIO) -> int:
+    """The exit status the interpreter gives ``raise SystemExit(code)``."""
+    if stop.code is None:
+        return 0
+    if isinstance(stop.code, int):
+        return stop.code
+    print(stop.code, file=stderr)
+    return 1
+
+
+def run_in_process(
+    module: str, *arguments: str, cwd: Path | None = None, pythonpath: Path | None = None
+) -> subprocess.CompletedProcess:
+    """:func:`run_module` without a new interpreter: ``python -m module arguments...`` run
+    by :func:`runpy.run_module` in this process, as ``__main__`` (Hydra finds its config
+    and names its job as in a new process), with the command's own ``sys.argv``, working
+    folder, import path and ``PYTHONWARNINGS=ignore``; its stdout, stderr and exit status
+    are returned as :func:`run_module` returns them. What saves a new interpreter's start
+    (torch, Lightning and Hydra imported again, 5-7 s a command) is this process's state;
+    everything process-wide that a command changes (logging, Hydra's singletons, signal
+    handlers, warning filters, environment, random state, ``sys.path``, the modules of the
+    user's own folder) is put back afterwards."""
+    from hydra.core.global_hydra import GlobalHydra
+    from hydra.core.hydra_config import HydraConfig
+
+    stdout, stderr = io.StringIO(), io.StringIO()
+    folders = [str(cwd or Path.cwd()), *([str(pythonpath)] if pythonpath else [])]
+    saved_argv, saved_path, saved_cwd = sys.argv[:], sys.path[:], Path.cwd()
+    saved_modules, saved_environ = set(sys.modules), dict(os.environ)
+    saved_hydra_config = HydraConfig.instance().cfg
+    saved_signals = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    saved_random = random.getstate(), np.random.get_state(), torch.get_rng_state()  # noqa: NPY002
+    names = {*logging.root.manager.loggerDict, *LIGHTNING_LOGGERS}
+    loggers = [logging.getLogger(), *map(logging.getLogger, names)]
+    saved_loggers = [(lg, lg.level, lg.handlers[:], lg.propagate, lg.disabled) for lg in loggers]
+    returncode = 0
+    try:
+        for name in LIGHTNING_LOGGERS:
+            logger = logging.getLogger(name)
+            logger.handlers, logger.propagate = [logging.StreamHandler(stderr)], False
+        sys.argv = [module, *arguments]  # runpy puts the module's file in argv[0]
+        sys.path[:0] = folders
+        os.chdir(cwd or saved_cwd)
+        importlib.invalidate_caches()
+        with (
+            contextlib.redirect_stdout(stdout),
+            contextlib.redirect_stderr(stderr),
+            warnings.catch_warnings(),
+        ):
+            warnings.simplefilter("ignore")
+            try:
+                runpy.run_module(module, run_name="__main__", alter_sys=True)
+            except SystemExit as stop:
+                returncode = _exit_status(stop, stderr)
+            except BaseException:  # what the interpreter prints of an uncaught exception
+                traceback.print_exc(file=stderr)
+                returncode = 1
+    finally:
+        os.chdir(saved_cwd)
+        sys.argv, sys.path[:] = saved_argv, saved_path
+        os.environ.clear()
+        os.environ.update(saved_environ)
+        GlobalHydra.instance().clear()
+        HydraConfig.instance().cfg = saved_hydra_config
+        for signum, handler in saved_signals.items():
+            signal.signal(signum, handler)
+        random.setstate(saved_random[0])
+        np.random.set_state(saved_random[1])  # noqa: NPY002 (the global state, seeded by Lightning)
+        torch.set_rng_state(saved_random[2])
+        kept = {id(h) for lg in saved_loggers for h in lg[2]}
+        for lg in [logging.getLogger(), *map(logging.getLogger, logging.root.manager.loggerDict)]:
+            for handler in lg.handlers:
+                if id(handler) not in kept:
+                    handler.close()  # Hydra's log file of the job, among others
+        for lg, level, handlers, propagate, disabled in saved_loggers:
+            lg.setLevel(level)
+            lg.handlers, lg.propagate, lg.disabled = handlers, propagate, disabled
+        for name in set(sys.modules) - saved_modules if pythonpath else ():
+            origin = getattr(sys.modules[name], "__file__", None) or ""
+            if origin.startswith(f"{pythonpath}{os.sep}"):  # the user's own modules
+                del sys.modules[name]
+    return subprocess.CompletedProcess(
+        [sys.executable, "-m", module, *arguments], returncode, stdout.getvalue(), stderr.getvalue()
+    )
+
+
+@pytest.fixture
+def command():
+    """:func:`run_in_process`: a command driven as :func:`run_module` drives it, in this
+    process (no interpreter start-up), for tests of what the command does; tests of the
+    ``python -m`` entry itself use :fixture:`cli`."""
+    return run_in_process
 
 
 @pytest.fixture
