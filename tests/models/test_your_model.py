@@ -57,9 +57,9 @@ def only_results(folder: Path) -> dict:
     return json.loads(found.read_text())
 
 
-def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path, cli) -> None:
+def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path, command) -> None:
     out = tmp_path / "outputs"
-    done = cli(
+    done = command(
         "motionlab.train",
         "model=velocity_mlp",
         "optim=adam",
@@ -75,7 +75,7 @@ def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path, cli) -> 
     [curves] = list((out / "train").rglob("validation.csv"))  # the in-training evaluation
     assert "walking" in curves.read_text()
 
-    done = cli(
+    done = command(
         "motionlab.evaluate",
         f"ckpt={checkpoint}",
         "data.synthetic=true",
@@ -88,7 +88,7 @@ def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path, cli) -> 
     # the checkpoint's evaluation is the training run's final evaluation
     assert evaluated["actions"]["walking"] == pytest.approx(trained["actions"]["walking"])
 
-    done = cli("motionlab.report", str(out), cwd=tmp_path)
+    done = command("motionlab.report", str(out), cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
     with (out / "report.csv").open() as handle:
         own = "velocity_mlp_10 (synthetic data)"  # a synthetic run: marked, not the paper's
@@ -97,12 +97,12 @@ def test_the_example_model_trains_evaluates_and_reports(tmp_path: Path, cli) -> 
     assert float(walking_80["ours"]) == pytest.approx(trained["actions"]["walking"]["80"], abs=1e-4)
 
 
-def test_a_model_from_the_users_own_module(tmp_path: Path, cli) -> None:
+def test_a_model_from_the_users_own_module(tmp_path: Path, command) -> None:
     """Not in the package, no base class, raw exp-map space: the framework converts."""
     (tmp_path / "userpkg").mkdir()
     (tmp_path / "userpkg" / "__init__.py").write_text(textwrap.dedent(USER_MODULE))
     out = tmp_path / "outputs"
-    done = cli(
+    done = command(
         "motionlab.train",
         "model=custom",
         "model._target_=userpkg.DampedVelocity",
@@ -191,12 +191,22 @@ def test_a_wrong_space_or_constructor_is_a_config_error() -> None:
     ],
 )
 def test_a_bad_value_is_one_line_and_writes_nothing(
-    tmp_path: Path, cli, module: str, override: str, named: str
+    tmp_path: Path, command, module: str, override: str, named: str
 ) -> None:
+    """Each value in this process (the command's own code, no interpreter start-up)."""
+    stops_with_one_line(command, tmp_path, module, override, named)
+
+
+def test_a_bad_value_from_the_shell_is_one_line_and_writes_nothing(tmp_path: Path, cli) -> None:
+    """One of them through ``python -m`` itself: a new interpreter prints nothing more."""
+    stops_with_one_line(cli, tmp_path, "motionlab.train", "optim.lr=-1", "optim.lr")
+
+
+def stops_with_one_line(run, tmp_path: Path, module: str, override: str, named: str) -> None:
     corrupt = tmp_path / "broken.ckpt"
     corrupt.write_bytes(b"PK\x03\x04 this is not a checkpoint")
     out = tmp_path / "outputs"
-    done = cli(
+    done = run(
         module,
         "data=synthetic",
         f"paths.output_dir={out}",
