@@ -49,11 +49,12 @@ def test_compose_and_evaluate_running_average(synthetic_folder: Path, tmp_path: 
     assert len(results["per_frame"]["walking"]) == 25
 
 
-def test_cli_writes_table_json_and_csv(tmp_path: Path) -> None:
+def test_cli_writes_table_json_and_csv(tmp_path: Path, command) -> None:
     from motionlab.data.synthetic import write_synthetic_release
 
     path = write_synthetic_release(tmp_path / "data", skip=["S5/waiting_1"])
-    done = run_cli(
+    done = command(
+        "motionlab.evaluate",
         "model=zero_velocity",
         f"data.path={path}",
         "data.allow_missing=true",
@@ -100,8 +101,10 @@ def test_results_carry_the_3d_error_beside_the_euler_error(
     assert "22 moving joints" in results["protocol"]["metric_mm"]
 
 
-def test_visualize_writes_strip_and_animation(synthetic_folder: Path, tmp_path: Path) -> None:
-    done = run_cli_module(
+def test_visualize_writes_strip_and_animation(
+    synthetic_folder: Path, tmp_path: Path, command
+) -> None:
+    done = command(
         "motionlab.visualize",
         "model=zero_velocity",
         "action=eating",

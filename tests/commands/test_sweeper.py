@@ -133,7 +133,7 @@ def test_a_finished_record_is_said_once(tmp_path: Path, caplog: pytest.LogCaptur
     assert COMPLETE in line and "all 2 jobs" in line
 
 
-def test_a_finished_record_launches_nothing(tmp_path: Path, cli, tiny_table) -> None:
+def test_a_finished_record_launches_nothing(tmp_path: Path, command, tiny_table) -> None:
     """Every job's results already in the record: one line says so and no job runs (the
     record's files stay as they were, the sweep folder holds only multirun.yaml)."""
     record, sweep_dir = tmp_path / "record", tmp_path / "sweep"
@@ -141,7 +141,7 @@ def test_a_finished_record_launches_nothing(tmp_path: Path, cli, tiny_table) -> 
     for name in names:
         (record / name).mkdir(parents=True)
         (record / name / "results.json").write_text('{"recorded": true}')
-    done = cli(
+    done = command(
         "motionlab.train",
         *tiny_table("{residual_sa: [walking, eating], residual_sup_ma: null}"),
         f"record={record}",
@@ -184,8 +184,8 @@ def test_a_command_line_sweep_names_each_job_by_its_value(tmp_path: Path, cli, t
         assert "experiment=residual_sa" in overrides and "data.action=walking" in overrides
 
 
-def test_a_table_without_jobs_is_an_error(tmp_path: Path, cli, tiny_table) -> None:
-    done = cli(
+def test_a_table_without_jobs_is_an_error(tmp_path: Path, command, tiny_table) -> None:
+    done = command(
         "motionlab.train",
         *tiny_table("{residual_sa: [walking]}"),
         "hydra.sweeper.only_actions=[eating]",

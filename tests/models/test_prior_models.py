@@ -321,12 +321,12 @@ TINY = {
 }
 
 
-def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) -> None:
+def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, command) -> None:
     """``python -m motionlab.train experiment=... data.action=walking`` for the three
     rows, then the report puts them beside the paper's."""
     out = tmp_path / "outputs"
     for experiment, sizes in TINY.items():
-        done = cli(
+        done = command(
             "motionlab.train",
             f"experiment={experiment}",
             "data.action=walking",
@@ -346,7 +346,7 @@ def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) ->
         assert results["step"] == 3 and results["config"]["batch_size"] == 4
         assert results["config"]["optim"]["optimizer"]["momentum"] == 0.99
         assert results["config"]["data"]["window_frames"] == 151
-    done = cli("motionlab.report", str(out), cwd=tmp_path)
+    done = command("motionlab.report", str(out), cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
     with (out / "report.csv").open() as handle:
         rows = [r for r in csv.DictReader(handle) if r["action"] == "walking" and r["ms"] == "80"]
@@ -367,7 +367,7 @@ def test_each_prior_work_preset_trains_and_lands_in_the_report(tmp_path, cli) ->
         results["row"] = results["row"].removesuffix(" (synthetic data)")
         (real / found.parent.relative_to(out)).mkdir(parents=True)
         (real / found.relative_to(out)).write_text(json.dumps(results))
-    done = cli("motionlab.report", str(real), cwd=tmp_path)
+    done = command("motionlab.report", str(real), cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
     far = (real / "report.md").read_text().split("from the paper")[1]
     assert "SRNN, walking" in far and "trained 3 of its authors' 15000 steps" in far

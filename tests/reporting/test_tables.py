@@ -201,9 +201,9 @@ def test_report_command_writes_files(tmp_path: Path, caplog: pytest.LogCaptureFi
     assert header[:4] == ["table", "row", "action", "ms"]
 
 
-def test_a_table_sweep_runs_and_reports(tmp_path: Path, cli, tiny_table) -> None:
+def test_a_table_sweep_runs_and_reports(tmp_path: Path, command, tiny_table) -> None:
     """The real multirun: Hydra launches the sweeper's jobs, the report reads them."""
-    done = cli(
+    done = command(
         "motionlab.train",
         *tiny_table("{residual_sa: [walking, eating], residual_sup_ma: null}"),
         "hydra.sweeper.only_actions=[walking]",
@@ -232,14 +232,14 @@ def test_a_table_sweep_runs_and_reports(tmp_path: Path, cli, tiny_table) -> None
     assert "| Residual (SA) | — | — | — | — |" in report
 
 
-def test_a_record_is_completed_job_by_job(tmp_path: Path, cli, tiny_table) -> None:
+def test_a_record_is_completed_job_by_job(tmp_path: Path, command, tiny_table) -> None:
     """record=DIR keeps each job's results by name; a re-run launches only the jobs the
     record lacks, ``limit`` at a time."""
     record = tmp_path / "record"
     table = tiny_table("{residual_sa: [walking, eating]}")
 
     def sweep() -> set[str]:
-        done = cli(
+        done = command(
             "motionlab.train",
             *table,
             "hydra.sweeper.limit=1",

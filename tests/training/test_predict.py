@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -67,27 +64,21 @@ def test_clear_errors(checkpoint, observed, action, message) -> None:
         Predictor.from_checkpoint(checkpoint)(observed, 25, action)
 
 
-def test_the_command_turns_a_recording_into_a_forecast(checkpoint, synthetic_folder, tmp_path):
+def test_the_command_turns_a_recording_into_a_forecast(
+    checkpoint, synthetic_folder, tmp_path, command
+):
     recording = next(synthetic_folder.rglob("S5/walking_1.txt"))
     out = tmp_path / "forecast.txt"
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "motionlab.predict",
-            f"ckpt={checkpoint}",
-            f"input={recording}",
-            "start=0",
-            "frames=25",
-            "action=walking",
-            f"output={out}",
-            "strip=true",
-            f"paths.output_dir={tmp_path / 'outputs'}",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env={**os.environ, "PYTHONWARNINGS": "ignore"},
+    done = command(
+        "motionlab.predict",
+        f"ckpt={checkpoint}",
+        f"input={recording}",
+        "start=0",
+        "frames=25",
+        "action=walking",
+        f"output={out}",
+        "strip=true",
+        f"paths.output_dir={tmp_path / 'outputs'}",
     )
     assert done.returncode == 0, done.stderr
     forecast = np.loadtxt(out, delimiter=",")

@@ -46,16 +46,16 @@ def test_a_resumed_run_keeps_its_model_and_folder(tmp_path: Path, cli) -> None:
     assert len(list((run / "tensorboard").glob("events.*"))) == 2  # one run, two sessions
 
 
-def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, cli) -> None:
-    run = first_run(tmp_path, cli, "model=seq2seq", "trainer.max_steps=2")
+def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, command) -> None:
+    run = first_run(tmp_path, command, "model=seq2seq", "trainer.max_steps=2")
     before = (run / "results.json").read_bytes()
 
-    refused = cli("motionlab.train", f"ckpt_path={run}", "model=residual", cwd=tmp_path)
+    refused = command("motionlab.train", f"ckpt_path={run}", "model=residual", cwd=tmp_path)
     assert refused.returncode == 2
     [line] = refused.stderr.strip().splitlines()
     assert "model=residual" in line and "cannot change" in line and str(run) in line
     # the run's own value typed again is no change
-    same = cli(
+    same = command(
         "motionlab.train",
         f"ckpt_path={run}",
         "model=seq2seq",

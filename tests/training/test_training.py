@@ -243,25 +243,25 @@ def test_gradients_are_clipped_and_the_norm_before_clipping_is_logged() -> None:
     assert torch.linalg.vector_norm(update).item() == pytest.approx(lr * clip, rel=1e-4)
 
 
-def test_a_finished_run_run_again_touches_nothing(tmp_path: Path, cli) -> None:
+def test_a_finished_run_run_again_touches_nothing(tmp_path: Path, command) -> None:
     """The same run folder again (a sweep re-run, or hydra.run.dir= by hand): one line says
     the job is done; its results, checkpoints and curves are left exactly as they were."""
     run = tmp_path / "run"
-    command = [
+    overrides = [
         *TINY,
         "model.hidden_size=8",
         "trainer.max_steps=2",
         "trainer.val_check_interval=2",
         f"hydra.run.dir={run}",
     ]
-    first = cli("motionlab.train", *command)
+    first = command("motionlab.train", *overrides)
     assert first.returncode == 0, first.stderr[-2000:]
     kept = [p for p in run.rglob("*") if p.is_file() and ".hydra" not in p.parts]
     kept = [p for p in kept if p.suffix != ".log"]
     before = {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in kept}
     assert run / "results.json" in before
 
-    again = cli("motionlab.train", *command)
+    again = command("motionlab.train", *overrides)
     assert again.returncode == 0, again.stderr[-2000:]
     said = [line for line in again.stdout.splitlines() if line.strip()]
     assert said == [f"{run}: finished (its results.json is there), nothing to do"], said
