@@ -214,11 +214,13 @@ def test_the_reference_is_captured_whole_by_torch_compile(tied, decoding) -> Non
     torch.manual_seed(0)
     model = Seq2SeqGRU(8, 16, tied=tied, decoding=decoding, impl="reference")
     compiled_model = copy.deepcopy(model)
-    window = torch.randn(3, 60, 8)
+    # a short window: the graph is the same steps unrolled fewer times (tracing 59 steps
+    # took ~16 s), and a break in any step breaks this one too
+    window = torch.randn(3, 12, 8)
 
     def step(m):
-        predicted = m(window[:, :50], 10, window[:, 50:])
-        return ((predicted - window[:, 50:]) ** 2).mean()
+        predicted = m(window[:, :8], 4, window[:, 8:])
+        return ((predicted - window[:, 8:]) ** 2).mean()
 
     compiled = torch.compile(step, fullgraph=True, backend="aot_eager")
     compiled(compiled_model).backward()
