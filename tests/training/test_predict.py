@@ -12,7 +12,7 @@ from conftest import compose_config
 from motionlab.data import load_motion_data
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
-from motionlab.evaluation.forecast import euler_forecaster
+from motionlab.evaluation.forecast import protocol_forecaster
 from motionlab.predict import Predictor
 from motionlab.train import train
 
@@ -40,7 +40,7 @@ def test_the_api_forecasts_what_the_evaluation_forecasts(checkpoint, synthetic_f
     predictor = Predictor.from_checkpoint(checkpoint)
     data = load_motion_data(synthetic_folder, actions="all", one_hot=True)
     windows = torch.from_numpy(data.test_windows("eating", 25))
-    evaluated = euler_forecaster(predictor.model, data.normalization)(windows[:, :50], 25)
+    evaluated = protocol_forecaster(predictor.model, data.normalization)(windows[:, :50], 25)
     # the same windows as raw exp-maps, as a user would hand them over
     raw = data.normalization.denormalize(windows[:, :50, : data.normalization.width]).numpy()
     forecast = predictor(raw, frames=25, action="eating")
