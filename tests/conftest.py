@@ -223,3 +223,19 @@ def compose_config(
     extra = [f"paths.run_dir={run_dir}"] if run_dir is not None else []
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
         return compose(name, overrides=[*extra, *overrides], return_hydra_config=hydra)
+
+
+def tiny_forecaster(width: int = 6, lr: float = 0.01):
+    """A LightningModule around an 8-unit GRU on ``width`` columns (identity statistics,
+    plain SGD at ``lr``), for tests that drive a Trainer directly."""
+    from motionlab.training.module import MotionForecaster
+
+    return MotionForecaster(
+        model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": 8},
+        data_width=width,
+        normalization={"mean": [0.0] * 99, "std": [1.0] * 99, "dims_to_use": list(range(width))},
+        actions=["walking"],
+        one_hot=False,
+        log_strip=False,
+        optim={"optimizer": {"_target_": "torch.optim.SGD", "_partial_": True, "lr": lr}},
+    )

@@ -10,24 +10,12 @@ from pathlib import Path
 import lightning as L
 import pytest
 import torch
+from conftest import tiny_forecaster
 from torch.utils.data import DataLoader
 
 from motionlab.training.interrupts import CheckpointOnInterrupt, TrainingInterrupted
-from motionlab.training.module import MotionForecaster
 
 WIDTH = 6
-
-
-def tiny_module() -> MotionForecaster:
-    return MotionForecaster(
-        model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": 8},
-        data_width=WIDTH,
-        normalization={"mean": [0.0] * 99, "std": [1.0] * 99, "dims_to_use": list(range(WIDTH))},
-        actions=["walking"],
-        one_hot=False,
-        log_strip=False,
-        optim={"optimizer": {"_target_": "torch.optim.SGD", "_partial_": True, "lr": 0.01}},
-    )
 
 
 class SignalAt(L.Callback):
@@ -72,7 +60,7 @@ def test_a_preemption_notice_checkpoints_then_reaches_the_launchers_handler(
         torch.manual_seed(0)
         batches = [torch.randn(4, 60, WIDTH) for _ in range(20)]
         with pytest.raises(TrainingInterrupted) as stopped:
-            trainer.fit(tiny_module(), DataLoader(batches, batch_size=None))
+            trainer.fit(tiny_forecaster(WIDTH), DataLoader(batches, batch_size=None))
         assert stopped.value.code == 128 + signal.SIGUSR2
         saved = torch.load(tmp_path / "last.ckpt", weights_only=False)
         assert saved["global_step"] == 5  # the step the notice came in, finished

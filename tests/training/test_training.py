@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 import torch
-from conftest import compose_config
+from conftest import compose_config, tiny_forecaster
 from omegaconf import DictConfig
 
 from motionlab.data.synthetic import write_synthetic_release
@@ -200,19 +200,9 @@ def test_gradients_are_clipped_and_the_norm_before_clipping_is_logged() -> None:
     import lightning as L
     from torch.utils.data import DataLoader
 
-    from motionlab.training.module import MotionForecaster
-
     # lr large enough that the update (lr x clip) is far above the rounding of the weights
     width, lr, clip = 6, 10.0, 1e-3
-    module = MotionForecaster(
-        model={"_target_": "motionlab.models.Seq2SeqGRU", "hidden_size": 8},
-        data_width=width,
-        normalization={"mean": [0.0] * 99, "std": [1.0] * 99, "dims_to_use": list(range(width))},
-        actions=["walking"],
-        one_hot=False,
-        log_strip=False,
-        optim={"optimizer": {"_target_": "torch.optim.SGD", "_partial_": True, "lr": lr}},
-    )
+    module = tiny_forecaster(width, lr)
 
     class Watch(L.Callback):
         def on_before_optimizer_step(self, trainer, pl_module, optimizer) -> None:
