@@ -96,8 +96,10 @@ def _preset_signature(preset: str, action: str | None) -> tuple[str, dict[str, A
 
 
 def paper_rows() -> set[str]:
-    """The rows the presets define (each preset names its own)."""
-    return {str(OmegaConf.load(CONF / "experiment" / f"{p}.yaml").row) for p in presets()}
+    """The rows the presets define (each preset of a paper row names its own; later work's,
+    such as ``simlpe``, names none)."""
+    rows = (OmegaConf.load(CONF / "experiment" / f"{p}.yaml").get("row") for p in presets())
+    return {str(row) for row in rows if row}
 
 
 def row_of(cfg: DictConfig) -> str | None:

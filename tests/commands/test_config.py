@@ -28,8 +28,9 @@ def overrides_of(text: str) -> list[str]:
 
 
 def readme_commands() -> list[tuple[str, list[str]]]:
-    """(command, overrides) of every ``python -m motionlab.<command>`` in the README."""
-    readme = (REPO / "README.md").read_text()
+    """(command, overrides) of every ``python -m motionlab.<command>`` in the README (a
+    command continued over lines with ``\\`` read as one)."""
+    readme = (REPO / "README.md").read_text().replace("\\\n", " ")
     found = [(m[1], overrides_of(m[2])) for m in COMMAND.finditer(readme)]
     assert len(found) >= 10, "the README's commands were not found"
     return found
