@@ -19,6 +19,9 @@ from motionlab.train import train
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 PRESETS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
+#: Presets of later work: no paper row (siMLPe's runs in tests/reporting/test_field3d.py).
+LATER_WORK = {"simlpe"}
+PAPER_PRESETS = [p for p in PRESETS if p not in LATER_WORK]
 
 
 def compose_train(*overrides: str, hydra: bool = False):
@@ -27,8 +30,9 @@ def compose_train(*overrides: str, hydra: bool = False):
 
 
 def test_every_paper_row_has_a_preset() -> None:
-    rows = {compose_train(f"experiment={p}").row for p in PRESETS}
+    rows = {compose_train(f"experiment={p}").row for p in PAPER_PRESETS}
     assert rows == set(table_layout()["Table 1"][0])
+    assert all(compose_train(f"experiment={p}").row is None for p in LATER_WORK)
 
 
 @pytest.mark.parametrize(
@@ -57,7 +61,7 @@ def test_presets_set_what_the_paper_sets(preset: str, expected: dict) -> None:
     assert (cfg.data.actions == cfg.data.action) if single else cfg.data.actions == "all"
 
 
-@pytest.mark.parametrize("preset", PRESETS)
+@pytest.mark.parametrize("preset", PAPER_PRESETS)
 def test_every_preset_runs_a_few_steps(tmp_path: Path, preset: str) -> None:
     overrides = [
         f"experiment={preset}",
