@@ -6,6 +6,7 @@ checkpoint:
   every_n_train_steps: ${trainer.val_check_interval}  # one per evaluation ...
   save_top_k: -1                                     # ... all kept
   save_last: true                                    # plus last.ckpt to resume from
+  enable_version_counter: false  # last.ckpt is replaced, never set beside as last-v1.ckpt
 lr_monitor:
   _target_: lightning.pytorch.callbacks.LearningRateMonitor
   logging_interval: step

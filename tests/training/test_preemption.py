@@ -68,3 +68,42 @@ def test_a_preemption_notice_checkpoints_then_reaches_the_launchers_handler(
         assert signal.getsignal(signal.SIGUSR2) is launcher_requeue  # put back
     finally:
         signal.signal(signal.SIGUSR2, before)
+
+
+def test_last_ckpt_stays_the_latest_after_resuming_an_early_interrupt(tmp_path: Path) -> None:
+    """An interrupt before the first periodic checkpoint leaves a last.ckpt the periodic
+    checkpointing has not written; the resumed run must replace it, not write
+    last-v1.ckpt beside it (a later resume would go back to the interrupt's step)."""
+    from conftest import compose_config
+    from hydra.utils import instantiate
+
+    callbacks = compose_config(
+        "train", f"paths.run_dir={tmp_path}", "trainer.val_check_interval=3"
+    ).callbacks
+    folder = tmp_path / "checkpoints"
+    batches = [torch.randn(4, 60, WIDTH) for _ in range(6)]
+
+    def fit(max_steps: int, *extra: L.Callback, ckpt_path: Path | None = None) -> None:
+        trainer = L.Trainer(
+            max_steps=max_steps,
+            accelerator="cpu",
+            logger=False,
+            enable_progress_bar=False,
+            enable_model_summary=False,
+            limit_val_batches=0,
+            callbacks=[
+                instantiate(callbacks.checkpoint),
+                instantiate(callbacks.interrupts),
+                *extra,
+            ],
+        )
+        trainer.fit(
+            tiny_forecaster(WIDTH), DataLoader(batches, batch_size=None), ckpt_path=ckpt_path
+        )
+
+    with pytest.raises(TrainingInterrupted):
+        fit(6, SignalAt(signal.SIGINT, 1))
+    assert torch.load(folder / "last.ckpt", weights_only=False)["global_step"] == 2
+    fit(6, ckpt_path=folder / "last.ckpt")
+    assert torch.load(folder / "last.ckpt", weights_only=False)["global_step"] == 6
+    assert not list(folder.glob("last-v*.ckpt"))
