@@ -147,8 +147,10 @@ def score_protocol(
         )
         scored["per_frame" + suffix] = {a: c.tolist() for a, c in curves[metric].items()}
         at_ms = {a: e[:, columns].double().cpu().numpy() for a, e in per_window[metric].items()}
-        # each window's errors at the reported ms, in the protocol's window order
-        scored["per_window" + suffix] = {a: np.round(e, 5).tolist() for a, e in at_ms.items()}
+        # each window's errors at the reported ms, in the protocol's window order, kept two
+        # digits finer than tables show them (the intervals above use the exact values)
+        digits = METRIC_REGISTRY[metric].digits + 2
+        scored["per_window" + suffix] = {a: np.round(e, digits).tolist() for a, e in at_ms.items()}
         scored["intervals"][metric] = window_intervals(at_ms, reported, bootstrap)
     return scored
 

@@ -325,7 +325,8 @@ def _kind_name(kind: type | tuple[type, ...]) -> str:
 
 def compact_json(value: Any, indent: int = 2, depth: int = 0) -> str:
     """JSON with objects indented and lists of numbers (or of lists of numbers, e.g.
-    each window's errors) on one line each: readable, and a tenth of ``indent=2``'s size."""
+    each window's errors) on one line each, their items without spaces: readable, and
+    about a tenth of ``indent=2``'s size."""
     pad, inner = " " * indent * depth, " " * indent * (depth + 1)
     if isinstance(value, dict) and value:
         items = [
@@ -336,7 +337,7 @@ def compact_json(value: Any, indent: int = 2, depth: int = 0) -> str:
     if isinstance(value, list) and value and not _numeric(value):
         items = [f"{inner}{compact_json(v, indent, depth + 1)}" for v in value]
         return "[\n" + ",\n".join(items) + "\n" + pad + "]"
-    return json.dumps(value, separators=(", ", ": "))
+    return json.dumps(value, separators=(",", ": "))
 
 
 def _numeric(values: list) -> bool:
