@@ -28,11 +28,10 @@ def make_step(
     model: SiMLPe, observed: torch.Tensor, targets: torch.Tensor, bf16: bool = False
 ) -> Callable[[], float]:
     optimizer = torch.optim.Adam(model.parameters(), lr=3e-4, weight_decay=1e-4)
-    forward = model
 
     def step() -> float:
         with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
-            predicted = forward(observed, targets.shape[1])
+            predicted = model(observed, targets.shape[1])
         loss = model.loss(predicted.float(), targets)
         optimizer.zero_grad(set_to_none=True)
         loss.backward()

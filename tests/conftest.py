@@ -239,3 +239,19 @@ def tiny_forecaster(width: int = 6, lr: float = 0.01):
         log_strip=False,
         optim={"optimizer": {"_target_": "torch.optim.SGD", "_partial_": True, "lr": lr}},
     )
+
+
+def quiet_trainer(**options):
+    """A CPU Lightning Trainer without logger, bar, summary or validation (periodic
+    checkpoints off unless ``enable_checkpointing`` is given), for the Trainer tests."""
+    import lightning as L
+
+    defaults = dict(
+        accelerator="cpu",
+        logger=False,
+        enable_checkpointing=False,
+        enable_progress_bar=False,
+        enable_model_summary=False,
+        limit_val_batches=0,
+    )
+    return L.Trainer(**{**defaults, **options})

@@ -23,17 +23,19 @@ from motionlab.errors import DataError
 REVERSAL_STREAM = 1
 
 
-def reverse_some(batch: torch.Tensor, probability: float, seed: int, step: int) -> torch.Tensor:
-    """``batch`` (windows, frames, columns) with each window reversed in time with
-    ``probability``, drawn from ``(seed, step)`` alone (later work's augmentation: a motion
-    played backwards is a motion too); the batch itself when ``probability`` is 0."""
+def reversed_in_time(count: int, probability: float, seed: int, step: int) -> np.ndarray:
+    """Which of step ``step``'s ``count`` windows play backwards (later work's augmentation:
+    a motion played backwards is a motion too): each with ``probability``, drawn from
+    ``(seed, step)`` alone; none, without a draw, when ``probability`` is 0."""
     if not probability:
-        return batch
-    flips = np.random.default_rng([seed, step, REVERSAL_STREAM]).random(len(batch)) < probability
-    if not flips.any():
-        return batch
-    batch = batch.clone()
-    batch[flips] = batch[flips].flip(1)
+        return np.zeros(count, dtype=bool)
+    return np.random.default_rng([seed, step, REVERSAL_STREAM]).random(count) < probability
+
+
+def play_backwards(batch: torch.Tensor, flips: np.ndarray) -> torch.Tensor:
+    """``batch`` (windows, frames, columns) with the ``flips`` windows reversed in time."""
+    if flips.any():
+        batch[torch.from_numpy(flips)] = batch[torch.from_numpy(flips)].flip(1)
     return batch
 
 
@@ -86,10 +88,11 @@ class TrainingWindows(IterableDataset):
         batch = torch.stack(
             [
                 self.sequences[i][s : s + self.window_frames]
-                for i, s in zip(chosen, starts, strict=True)
+                for i, s in zip(chosen[self.rows], starts[self.rows], strict=True)
             ]
         )
-        return reverse_some(batch, self.time_reversal, self.seed, step)[self.rows]
+        flips = reversed_in_time(self.batch_size, self.time_reversal, self.seed, step)
+        return play_backwards(batch, flips[self.rows])
 
     def __iter__(self) -> Iterator[torch.Tensor]:
         worker = get_worker_info()
@@ -138,7 +141,7 @@ class EpochWindows(IterableDataset):
     ``k // E`` (``E`` = :attr:`batches_per_epoch`; an epoch's last batch is short when the
     windows do not divide evenly, as theirs was, or dropped with ``drop_last``, as later
     work's loaders do), each window reversed in time with ``time_reversal``
-    (:func:`reverse_some`), the epoch's order a permutation drawn from
+    (:func:`reversed_in_time`), the epoch's order a permutation drawn from
     ``(seed, epoch)`` alone. Batch ``k`` is thus a pure function of ``(seed, k)``, as in
     :class:`TrainingWindows`: a run resumed mid-epoch trains on what the uninterrupted run
     would have."""
@@ -178,7 +181,9 @@ class EpochWindows(IterableDataset):
         epoch, position = divmod(step, self.batches_per_epoch)
         chosen = self.order(epoch)[position * self.batch_size : (position + 1) * self.batch_size]
         batch = torch.stack([self.windows[int(i)] for i in chosen])
-        return reverse_some(batch, self.time_reversal, self.seed, step)
+        return play_backwards(
+            batch, reversed_in_time(len(batch), self.time_reversal, self.seed, step)
+        )
 
     def __iter__(self) -> Iterator[torch.Tensor]:
         worker = get_worker_info()

@@ -14,7 +14,7 @@ from motionlab.data.normalization import Normalization
 from motionlab.data.skeleton import MOVING_JOINTS
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
-from motionlab.evaluation.kinematics import euler_positions, expmap_positions
+from motionlab.evaluation.kinematics import expmap_positions
 from motionlab.models.contract import Space
 
 
@@ -45,12 +45,3 @@ def euler_poses(frames: torch.Tensor, space: Space, normalization: Normalization
     if space == "normalized":
         frames = normalization.denormalize(frames[..., : normalization.width])
     return poses_to_euler(frames)
-
-
-def moving_joint_positions(
-    frames: torch.Tensor, space: Space, normalization: Normalization
-) -> torch.Tensor:
-    """Frames in ``space`` -> (..., 22, 3) positions in mm of the moving joints."""
-    if space == "xyz":
-        return frames.unflatten(-1, (len(MOVING_JOINTS), 3))
-    return euler_positions(euler_poses(frames, space, normalization))[..., list(MOVING_JOINTS), :]

@@ -29,8 +29,9 @@ def _fmt(mean: float, bounds: np.ndarray) -> str:
 def field_section(
     cells: dict, average: dict, protocols: Sequence[str], bootstrap: Bootstrap
 ) -> tuple[list[str], list[list[str]]]:
-    """Markdown lines and CSV rows (protocol, row, action, ms, mean, low, high) of the
-    MPJPE of every row that has one, per protocol; nothing when no run has one."""
+    """Markdown lines and protocols.csv rows (protocol, metric, row, action, ms, mean, low,
+    high, runs) of the MPJPE of every row that has one, per protocol; nothing when no run
+    has one."""
     scored = [p for p in protocols if any(k[:2] == (p, METRIC) for k in cells)]
     if not scored:
         return [], []
@@ -45,7 +46,7 @@ def field_section(
         "for cell where this data has fewer actions.",
         "",
     ]
-    csv_rows = [["protocol", "row", "action", "ms", "mean", "low", "high"]]
+    csv_rows: list[list[str]] = []
     for protocol in scored:
         keys = sorted(k for k in cells if k[:2] == (protocol, METRIC))
         ms = cells[keys[0]].ms
@@ -58,14 +59,14 @@ def field_section(
                     continue
                 mean, bounds = cell.mean(), cell.interval(bootstrap)
                 shown.append([row, action, *(_fmt(mean[i], bounds[:, i]) for i in range(len(ms)))])
-                csv_rows += _csv(protocol, row, action, ms, mean, bounds)
+                csv_rows += _csv(protocol, row, action, ms, mean, bounds, len(cell.per_seed))
         for row in rows:
             if (protocol, METRIC, row) not in average:
                 continue
             _, mean, bounds, covered = average[(protocol, METRIC, row)]
             label = f"average ({len(covered)})"
             shown.append([row, label, *(_fmt(mean[i], bounds[:, i]) for i in range(len(ms)))])
-            csv_rows += _csv(protocol, row, label, ms, mean, bounds)
+            csv_rows += _csv(protocol, row, label, ms, mean, bounds, None)
         if protocol == PUBLISHED_UNDER:
             for row, values in published_field_3d().items():
                 cells_shown = [f"{values[m]:.1f}" if m in values else "—" for m in ms]
@@ -75,16 +76,20 @@ def field_section(
     return lines, csv_rows
 
 
-def _csv(protocol, row, action, ms, mean, bounds) -> list[list[str]]:
+def _csv(
+    protocol: str,
+    row: str,
+    action: str,
+    ms: list[int],
+    mean: np.ndarray,
+    bounds: np.ndarray,
+    runs: int | None,
+) -> list[list[str]]:
+    """One protocols.csv line per ms; ``runs``: the seeds of a per-action cell (None for
+    an average, as the other protocol tables leave it)."""
     return [
-        [
-            protocol,
-            row,
-            action,
-            str(m),
-            f"{mean[i]:.4f}",
-            f"{bounds[0, i]:.4f}",
-            f"{bounds[1, i]:.4f}",
-        ]
+        [protocol, METRIC, row, action, str(m)]
+        + [f"{mean[i]:.4f}", f"{bounds[0, i]:.4f}", f"{bounds[1, i]:.4f}"]
+        + ["" if runs is None else str(runs)]
         for i, m in enumerate(ms)
     ]

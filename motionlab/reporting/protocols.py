@@ -177,7 +177,7 @@ def protocol_sections(
                 lines += ["—: a model in 3D positions; it has no Euler angles to score.", ""]
     field_lines, field_rows = field_section(cells, average, protocols, bootstrap)
     lines += field_lines
-    csv_rows += [[p, FIELD_METRIC, *rest] for p, *rest in field_rows[1:]]
+    csv_rows += field_rows
     lines += ranking_section(average, protocols)
     lines += ranking_section(average, protocols, FIELD_METRIC)
     return lines, csv_rows, average

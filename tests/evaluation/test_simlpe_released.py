@@ -17,7 +17,6 @@ import pytest
 from motionlab.data import load_motion_data
 from motionlab.data.h36m import NUM_COLUMNS
 from motionlab.data.normalization import Normalization
-from motionlab.data.protocols import get_protocol
 from motionlab.evaluation.runner import evaluate_model
 from motionlab.models.contract import build_forecaster
 
@@ -65,4 +64,3 @@ def test_the_released_weights_match_the_authors_procedure_to_a_tenth_of_a_mm(sco
 def test_a_model_in_3d_has_no_euler_angle_error(scored) -> None:
     assert "actions" not in scored and "per_frame" not in scored
     assert scored["protocols"]["random256"]["average_mpjpe"]["1000"] > 0
-    assert get_protocol("random256").name == "random256"

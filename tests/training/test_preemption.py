@@ -10,7 +10,7 @@ from pathlib import Path
 import lightning as L
 import pytest
 import torch
-from conftest import tiny_forecaster
+from conftest import quiet_trainer, tiny_forecaster
 from torch.utils.data import DataLoader
 
 from motionlab.training.interrupts import CheckpointOnInterrupt, TrainingInterrupted
@@ -41,14 +41,8 @@ def test_a_preemption_notice_checkpoints_then_reaches_the_launchers_handler(
 
     before = signal.signal(signal.SIGUSR2, launcher_requeue)
     try:
-        trainer = L.Trainer(
+        trainer = quiet_trainer(
             max_steps=20,
-            accelerator="cpu",
-            logger=False,
-            enable_checkpointing=False,
-            enable_progress_bar=False,
-            enable_model_summary=False,
-            limit_val_batches=0,
             callbacks=[CheckpointOnInterrupt(str(tmp_path)), SignalAt(signal.SIGUSR2, 4)],
         )
 
@@ -84,13 +78,9 @@ def test_last_ckpt_stays_the_latest_after_resuming_an_early_interrupt(tmp_path: 
     batches = [torch.randn(4, 60, WIDTH) for _ in range(6)]
 
     def fit(max_steps: int, *extra: L.Callback, ckpt_path: Path | None = None) -> None:
-        trainer = L.Trainer(
+        trainer = quiet_trainer(
             max_steps=max_steps,
-            accelerator="cpu",
-            logger=False,
-            enable_progress_bar=False,
-            enable_model_summary=False,
-            limit_val_batches=0,
+            enable_checkpointing=True,
             callbacks=[
                 instantiate(callbacks.checkpoint),
                 instantiate(callbacks.interrupts),

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 import torch
-from conftest import compose_config, tiny_forecaster
+from conftest import compose_config, quiet_trainer, tiny_forecaster
 from omegaconf import DictConfig
 
 from motionlab.data.synthetic import write_synthetic_release
@@ -211,17 +211,7 @@ def test_gradients_are_clipped_and_the_norm_before_clipping_is_logged() -> None:
             self.before = [p.detach().clone() for p in pl_module.parameters()]
 
     watch = Watch()
-    trainer = L.Trainer(
-        max_steps=1,
-        accelerator="cpu",
-        logger=False,
-        enable_checkpointing=False,
-        enable_progress_bar=False,
-        enable_model_summary=False,
-        gradient_clip_val=clip,
-        limit_val_batches=0,
-        callbacks=[watch],
-    )
+    trainer = quiet_trainer(max_steps=1, gradient_clip_val=clip, callbacks=[watch])
     torch.manual_seed(0)
     trainer.fit(module, DataLoader([torch.randn(4, 60, width)], batch_size=None))
     logged = trainer.callback_metrics["train/grad_norm"]
