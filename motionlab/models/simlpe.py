@@ -13,9 +13,13 @@ Two implementations compute the same numbers from the same parameters:
 - ``"reference"``: the authors' layout, (batch, features, time), the layer norm written out
   elementwise over the middle axis, as their modules compute it; the plain baseline.
 - ``"fast"``: the activations kept as (time, batch x features), so that each temporal FC
-  is one matrix product over every window and feature at once (bias folded in), each layer
-  norm runs over contiguous rows in PyTorch's native kernel, and only the output frames of
-  the inverse DCT are computed. ``benchmarks/simlpe_step.py`` measures the two.
+  is one matrix product over every window and feature at once, each layer norm runs over
+  contiguous rows in PyTorch's native kernel, and only the output frames of the inverse
+  DCT are computed. The block stack is one autograd function (:class:`BlockStack`) with
+  its backward written out: the residual's gradient is accumulated inside the product that
+  carries the gradient through the FC, and the FC bias is left out (the layer norm takes
+  out any constant added to every feature of a coefficient, so the bias changes no output
+  and its gradient is zero). ``benchmarks/simlpe_step.py`` measures the two.
 
 The block stack is stored stacked (one tensor per kind of weight, ``blocks`` long), which
 both implementations index; :meth:`SiMLPe.adapt_state_dict` maps the authors' released
@@ -28,7 +32,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping
-from typing import Literal
+from typing import Any, Literal
 
 import torch
 from torch import nn
@@ -140,15 +144,9 @@ class SiMLPe(Forecaster):
         columns = batch * features
         time_major = window.transpose(0, 1).reshape(frames, columns)
         x = self.fc_in((self.dct @ time_major).view(frames, batch, features))
-        for block in range(self.blocks):
-            y = torch.addmm(
-                self.temporal_bias[block][:, None],
-                self.temporal_weight[block],
-                x.view(frames, columns),
-            ).view(frames, batch, features)
-            x = x + F.layer_norm(
-                y, (features,), self.norm_scale[block], self.norm_shift[block], EPS
-            )
+        x = BlockStack.apply(
+            x, self.temporal_weight, self.temporal_bias, self.norm_scale, self.norm_shift
+        )
         y = self.fc_out(x).view(frames, columns)
         out = self.dct.T[: self.output_frames] @ y
         return out.view(self.output_frames, batch, features).transpose(0, 1)
@@ -194,3 +192,70 @@ class SiMLPe(Forecaster):
         for name, by_index in parts.items():
             adapted[name] = torch.stack([by_index[i] for i in sorted(by_index)])
         return adapted
+
+
+class BlockStack(torch.autograd.Function):
+    """siMLPe's residual blocks ``x + LN(W x)`` on (time, batch, features) activations, with
+    the backward written out so that each block costs three matrix products and the layer
+    norm's two native kernels, and nothing else: the gradient of the residual is the
+    ``beta = 1`` term of the product that carries the gradient through the FC.
+
+    ``bias`` is taken for its gradient only, which is exactly zero: adding it before the
+    layer norm over features would add one constant to every feature of a coefficient,
+    which the norm removes. Under autocast the products run in the activations' dtype;
+    gradients come back in each parameter's own dtype.
+    """
+
+    @staticmethod
+    def forward(
+        ctx: Any,
+        x: torch.Tensor,
+        weight: torch.Tensor,
+        bias: torch.Tensor,
+        scale: torch.Tensor,
+        shift: torch.Tensor,
+    ) -> torch.Tensor:
+        frames, batch, features = x.shape
+        weight_ = weight.to(x.dtype)
+        inputs, outputs, means, rstds = [], [], [], []
+        for block in range(weight.shape[0]):
+            y = torch.mm(weight_[block], x.view(frames, -1)).view(frames, batch, features)
+            z, mean, rstd = torch.ops.aten.native_layer_norm(
+                y, [features], scale[block], shift[block], EPS
+            )
+            inputs.append(x)
+            outputs.append(y)
+            means.append(mean)
+            rstds.append(rstd)
+            x = z.add_(x)
+        ctx.save_for_backward(weight, bias, scale, shift, *inputs, *outputs, *means, *rstds)
+        return x
+
+    @staticmethod
+    @torch.autograd.function.once_differentiable
+    def backward(ctx: Any, grad: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        weight, bias, scale, shift, *saved = ctx.saved_tensors
+        blocks = weight.shape[0]
+        inputs, outputs, means, rstds = (saved[i * blocks : (i + 1) * blocks] for i in range(4))
+        frames, batch, features = grad.shape
+        grad = grad.contiguous().clone()  # accumulated in place, block by block
+        weight_ = weight.to(grad.dtype)
+        grad_weight = torch.empty_like(weight_)
+        grad_scale, grad_shift = [], []
+        for block in reversed(range(blocks)):
+            grad_y, grad_scale_, grad_shift_ = torch.ops.aten.native_layer_norm_backward(
+                grad, outputs[block], [features], means[block], rstds[block],
+                scale[block], shift[block], [True, True, True],
+            )  # fmt: skip
+            grad_y = grad_y.view(frames, -1)
+            torch.mm(grad_y, inputs[block].view(frames, -1).T, out=grad_weight[block])
+            grad.view(frames, -1).addmm_(weight_[block].T, grad_y)
+            grad_scale.append(grad_scale_)
+            grad_shift.append(grad_shift_)
+        return (
+            grad,
+            grad_weight.to(weight.dtype),
+            torch.zeros_like(bias),
+            torch.stack(grad_scale[::-1]).to(scale.dtype),
+            torch.stack(grad_shift[::-1]).to(shift.dtype),
+        )

@@ -57,6 +57,28 @@ def test_the_fast_layout_gives_the_references_loss_and_gradients(dtype, rtol) ->
         torch.testing.assert_close(fast, reference, rtol=0, atol=rtol * scale)
 
 
+def test_under_bf16_autocast_the_fast_layout_trains_like_the_reference() -> None:
+    """The block stack's hand-written backward under autocast: products in bf16, every
+    gradient back in the parameter's own dtype and within bf16's rounding of the
+    reference's."""
+    model = trained_looking(dtype=torch.float32)
+    results = {}
+    for impl in ("reference", "fast"):
+        model.impl = impl
+        model.zero_grad()
+        observed, targets = windows(dtype=torch.float32)
+        with torch.autocast("cpu", dtype=torch.bfloat16):
+            predicted = model(observed, 10)
+        model.loss(predicted.float(), targets).backward()
+        results[impl] = [p.grad.clone() for p in model.parameters()]
+    # against the largest gradient, as above: the FC biases' gradients are rounding only
+    scale = max(g.norm() for g in results["reference"])
+    pairs = zip(model.parameters(), results["fast"], results["reference"], strict=True)
+    for parameter, fast, reference in pairs:
+        assert fast.dtype == parameter.dtype
+        assert (fast - reference).norm() <= 0.02 * reference.norm() + 1e-3 * scale
+
+
 def test_the_dct_is_orthonormal_and_its_first_row_is_the_mean() -> None:
     dct = dct_matrix(50)
     torch.testing.assert_close(dct @ dct.T, torch.eye(50, dtype=torch.float64))
