@@ -99,7 +99,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     if ckpt_path is None and interrupted.exists():
         print(f"resuming from {interrupted}")
         ckpt_path = str(interrupted)
-    trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path)
+    trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path, weights_only=True)
     if not trainer.is_global_zero:  # data-parallel: one process evaluates and writes
         return {}
     made = provenance(module.device, str(trainer.precision), started, code, resumed_from=ckpt_path)

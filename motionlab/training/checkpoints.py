@@ -29,13 +29,15 @@ class AtomicCheckpointIO(TorchCheckpointIO):
 
 
 def check_checkpoint(key: str, path: str) -> None:
-    """A checkpoint to resume from must exist and be one that motionlab.train wrote."""
+    """A checkpoint to resume from must exist and be one that motionlab.train wrote: read as
+    weights only (tensors, numbers, strings and containers; no pickled code runs), which is
+    all a motionlab checkpoint holds."""
     import torch
 
     if not Path(path).is_file():
         raise ConfigError(f"{key}={path}: no such checkpoint file")
     try:
-        state = torch.load(path, map_location="cpu", weights_only=False, mmap=True)
+        state = torch.load(path, map_location="cpu", weights_only=True, mmap=True)
     except Exception as error:  # truncated, not a zip, not a torch file...
         raise ConfigError(
             f"{key}={path}: not a readable checkpoint ({type(error).__name__}); point "
@@ -49,7 +51,9 @@ def load_checkpoint(path: str, device: str) -> MotionForecaster:
     """A training checkpoint as its LightningModule, in evaluation mode."""
     check_checkpoint("ckpt", path)
     try:
-        return MotionForecaster.load_from_checkpoint(path, map_location=device).eval()
+        return MotionForecaster.load_from_checkpoint(
+            path, map_location=device, weights_only=True
+        ).eval()
     except TypeError as error:  # hyperparameters this version's LightningModule lacks
         raise ConfigError(
             f"ckpt={path}: written by another version of motionlab ({error}); evaluate it "
