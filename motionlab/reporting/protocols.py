@@ -178,8 +178,8 @@ def protocol_sections(
     field_lines, field_rows = field_section(cells, average, protocols, bootstrap)
     lines += field_lines
     csv_rows += field_rows
-    lines += ranking_section(average, protocols)
-    lines += ranking_section(average, protocols, FIELD_METRIC)
+    lines += ranking_section(average, cells, bootstrap, protocols)
+    lines += ranking_section(average, cells, bootstrap, protocols, FIELD_METRIC)
     return lines, csv_rows, average
 
 
@@ -189,9 +189,31 @@ def _rows_without_angles(cells: dict, protocol: str) -> list[str]:
     return sorted(rows_of[FIELD_METRIC] - rows_of["euler"])
 
 
-def ranking_section(average: dict, protocols: Sequence[str], metric: str = "euler") -> list[str]:
+def paired_average(
+    cells: dict, protocol: str, metric: str, rows: tuple[str, str], actions: frozenset[str],
+    bootstrap: Bootstrap,
+) -> tuple[np.ndarray, np.ndarray] | None:  # fmt: skip
+    """The average over ``actions`` of ``rows[1]`` minus ``rows[0]``, window by window, and
+    its interval with each action's windows resampled together for both rows: (ms,), (2,
+    ms); None where an action's windows differ between them (seeds averaged)."""
+    differences = {}
+    for action in sorted(actions):
+        a, b = (cells[(protocol, metric, row, action)].windows() for row in rows)
+        if a.shape != b.shape:
+            return None
+        differences[action] = b - a
+    mean = np.mean([d.mean(axis=0) for d in differences.values()], axis=0)
+    return mean, average_interval(differences, bootstrap)
+
+
+def ranking_section(
+    average: dict, cells: dict, bootstrap: Bootstrap, protocols: Sequence[str],
+    metric: str = "euler",
+) -> list[str]:  # fmt: skip
     """The rows ordered by their average ``metric`` at ``RANKING_MS`` under each protocol,
-    with the neighbours whose intervals overlap, and whether the order holds."""
+    and whether the order holds. Neighbours whose intervals overlap get their paired
+    difference: both scored the same windows, so what makes a window hard for both cancels,
+    and the order can be resolved where the two intervals alone cannot."""
     title = "Euler error" if metric == "euler" else METRIC_REGISTRY[metric].title
     digits = 3 if metric == "euler" else 1
     if not any(m == metric for _, m, _ in average):
@@ -209,6 +231,7 @@ def ranking_section(average: dict, protocols: Sequence[str], metric: str = "eule
             if p == protocol and scored == metric and RANKING_MS in ms:
                 i = ms.index(RANKING_MS)
                 entries.append((mean[i], row, bounds[:, i], covered))
+                entries_ms = ms
         if not entries:
             continue
         largest = max((e[3] for e in entries), key=lambda c: (len(c), sorted(c)))
@@ -221,17 +244,27 @@ def ranking_section(average: dict, protocols: Sequence[str], metric: str = "eule
             f"{row} {m:.{digits}f} [{b[0]:.{digits}f}, {b[1]:.{digits}f}]"
             for m, row, b, _ in entries
         )
-        overlapping = [
-            f"{a[1]} / {b[1]}"
-            for a, b in zip(entries, entries[1:], strict=False)
-            if a[2][1] >= b[2][0]
-        ]
+        overlapping = []
+        for a, b in zip(entries, entries[1:], strict=False):
+            if a[2][1] < b[2][0]:
+                continue
+            paired = paired_average(cells, protocol, metric, (a[1], b[1]), largest, bootstrap)
+            if paired is None:
+                overlapping.append(f"{a[1]} / {b[1]} (not paired: other windows)")
+                continue
+            i = entries_ms.index(RANKING_MS)
+            mean, low, high = paired[0][i], *paired[1][:, i]
+            verdict = "the order holds" if low > 0 else "not resolved"
+            overlapping.append(
+                f"{a[1]} / {b[1]}: paired {mean:+.{digits}f} [{low:+.{digits}f}, "
+                f"{high:+.{digits}f}], {verdict}"
+            )
         lines.append(f"- **{protocol}** ({most} actions): {ranked}")
         if left_out:
             lines.append(f"  - over other actions, not ranked: {', '.join(left_out)}")
         lines.append(
             "  - neighbours whose intervals overlap: "
-            + (", ".join(overlapping) if overlapping else "none")
+            + ("; ".join(overlapping) if overlapping else "none")
         )
     if len(orders) > 1:
         reference, *others = list(orders)
