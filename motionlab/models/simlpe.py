@@ -144,9 +144,10 @@ class SiMLPe(Forecaster):
         columns = batch * features
         time_major = window.transpose(0, 1).reshape(frames, columns)
         x = self.fc_in((self.dct @ time_major).view(frames, batch, features))
-        x = BlockStack.apply(
-            x, self.temporal_weight, self.temporal_bias, self.norm_scale, self.norm_shift
-        )
+        stack = (self.temporal_weight, self.temporal_bias, self.norm_scale, self.norm_shift)
+        # without a backward to come nothing is kept: each block's activations are freed
+        blocks = BlockStack.apply if torch.is_grad_enabled() else run_blocks
+        x = blocks(x, *stack)
         y = self.fc_out(x).view(frames, columns)
         out = self.dct.T[: self.output_frames] @ y
         return out.view(self.output_frames, batch, features).transpose(0, 1)
@@ -194,6 +195,32 @@ class SiMLPe(Forecaster):
         return adapted
 
 
+def run_blocks(
+    x: torch.Tensor,
+    weight: torch.Tensor,
+    bias: torch.Tensor,
+    scale: torch.Tensor,
+    shift: torch.Tensor,
+    kept: list[list[torch.Tensor]] | None = None,
+) -> torch.Tensor:
+    """The residual blocks ``x + LN(W x)`` on (time, batch, features) activations, each FC
+    one product in the activations' dtype; ``bias`` is not added (see :class:`BlockStack`).
+    ``kept``: four lists that receive each block's input, FC output and the norm's mean
+    and reciprocal deviation, for :meth:`BlockStack.backward`."""
+    frames, batch, features = x.shape
+    weight = weight.to(x.dtype)
+    for block in range(weight.shape[0]):
+        y = torch.mm(weight[block], x.view(frames, -1)).view(frames, batch, features)
+        z, mean, rstd = torch.ops.aten.native_layer_norm(
+            y, [features], scale[block], shift[block], EPS
+        )
+        if kept is not None:
+            for part, tensor in zip(kept, (x, y, mean, rstd), strict=True):
+                part.append(tensor)
+        x = z.add_(x)
+    return x
+
+
 class BlockStack(torch.autograd.Function):
     """siMLPe's residual blocks ``x + LN(W x)`` on (time, batch, features) activations, with
     the backward written out so that each block costs three matrix products and the layer
@@ -215,20 +242,9 @@ class BlockStack(torch.autograd.Function):
         scale: torch.Tensor,
         shift: torch.Tensor,
     ) -> torch.Tensor:
-        frames, batch, features = x.shape
-        weight_ = weight.to(x.dtype)
-        inputs, outputs, means, rstds = [], [], [], []
-        for block in range(weight.shape[0]):
-            y = torch.mm(weight_[block], x.view(frames, -1)).view(frames, batch, features)
-            z, mean, rstd = torch.ops.aten.native_layer_norm(
-                y, [features], scale[block], shift[block], EPS
-            )
-            inputs.append(x)
-            outputs.append(y)
-            means.append(mean)
-            rstds.append(rstd)
-            x = z.add_(x)
-        ctx.save_for_backward(weight, bias, scale, shift, *inputs, *outputs, *means, *rstds)
+        kept: list[list[torch.Tensor]] = [[], [], [], []]
+        x = run_blocks(x, weight, bias, scale, shift, kept)
+        ctx.save_for_backward(weight, bias, scale, shift, *(t for part in kept for t in part))
         return x
 
     @staticmethod

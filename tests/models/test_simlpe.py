@@ -57,6 +57,18 @@ def test_the_fast_layout_gives_the_references_loss_and_gradients(dtype, rtol) ->
         torch.testing.assert_close(fast, reference, rtol=0, atol=rtol * scale)
 
 
+def test_without_gradients_the_fast_layout_forecasts_the_references_numbers() -> None:
+    """Evaluation runs the blocks without keeping anything for a backward: same forecast."""
+    model = trained_looking()
+    observed, _ = windows()
+    with torch.no_grad():
+        model.impl = "reference"
+        reference = model(observed, 25)
+        model.impl = "fast"
+        fast = model(observed, 25)
+    torch.testing.assert_close(fast, reference, rtol=1e-10, atol=1e-9)
+
+
 def test_under_bf16_autocast_the_fast_layout_trains_like_the_reference() -> None:
     """The block stack's hand-written backward under autocast: products in bf16, every
     gradient back in the parameter's own dtype and within bf16's rounding of the
