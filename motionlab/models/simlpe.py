@@ -146,8 +146,8 @@ class SiMLPe(Forecaster):
         x = self.fc_in((self.dct @ time_major).view(frames, batch, features))
         stack = (self.temporal_weight, self.temporal_bias, self.norm_scale, self.norm_shift)
         # without a backward to come nothing is kept: each block's activations are freed
-        blocks = BlockStack.apply if torch.is_grad_enabled() else run_blocks
-        x = blocks(x, *stack)
+        backward = torch.is_grad_enabled() and any(t.requires_grad for t in (x, *stack))
+        x = (BlockStack.apply if backward else run_blocks)(x, *stack)
         y = self.fc_out(x).view(frames, columns)
         out = self.dct.T[: self.output_frames] @ y
         return out.view(self.output_frames, batch, features).transpose(0, 1)
@@ -203,21 +203,24 @@ def run_blocks(
     shift: torch.Tensor,
     kept: list[list[torch.Tensor]] | None = None,
 ) -> torch.Tensor:
-    """The residual blocks ``x + LN(W x)`` on (time, batch, features) activations, each FC
-    one product in the activations' dtype; ``bias`` is not added (see :class:`BlockStack`).
-    ``kept``: four lists that receive each block's input, FC output and the norm's mean
-    and reciprocal deviation, for :meth:`BlockStack.backward`."""
+    """The residual blocks ``x + LN(W x)`` on (time, batch, features) activations; ``bias``
+    is not added (see :class:`BlockStack`). Everything runs in the activations' dtype, with
+    autocast off: its rules differ by device (on a GPU it would run the norm in fp32 and
+    turn the residual stream fp32 after the first block), and one dtype throughout is what
+    the hand-written backward expects. ``kept``: four lists that receive each block's
+    input, FC output and the norm's mean and reciprocal deviation, for the backward."""
     frames, batch, features = x.shape
-    weight = weight.to(x.dtype)
-    for block in range(weight.shape[0]):
-        y = torch.mm(weight[block], x.view(frames, -1)).view(frames, batch, features)
-        z, mean, rstd = torch.ops.aten.native_layer_norm(
-            y, [features], scale[block], shift[block], EPS
-        )
-        if kept is not None:
-            for part, tensor in zip(kept, (x, y, mean, rstd), strict=True):
-                part.append(tensor)
-        x = z.add_(x)
+    weight, scale, shift = (t.to(x.dtype) for t in (weight, scale, shift))
+    with torch.autocast(x.device.type, enabled=False):
+        for block in range(weight.shape[0]):
+            y = torch.mm(weight[block], x.view(frames, -1)).view(frames, batch, features)
+            z, mean, rstd = torch.ops.aten.native_layer_norm(
+                y, [features], scale[block], shift[block], EPS
+            )
+            if kept is not None:
+                for part, tensor in zip(kept, (x, y, mean, rstd), strict=True):
+                    part.append(tensor)
+            x = z.add_(x)
     return x
 
 
@@ -229,8 +232,9 @@ class BlockStack(torch.autograd.Function):
 
     ``bias`` is taken for its gradient only, which is exactly zero: adding it before the
     layer norm over features would add one constant to every feature of a coefficient,
-    which the norm removes. Under autocast the products run in the activations' dtype;
-    gradients come back in each parameter's own dtype.
+    which the norm removes. Under autocast everything runs in the activations' dtype
+    (:func:`run_blocks`); gradients come back in each parameter's own dtype. Not written
+    for ``torch.func`` transforms (no vmap or forward-mode rule).
     """
 
     @staticmethod
@@ -254,24 +258,28 @@ class BlockStack(torch.autograd.Function):
         blocks = weight.shape[0]
         inputs, outputs, means, rstds = (saved[i * blocks : (i + 1) * blocks] for i in range(4))
         frames, batch, features = grad.shape
-        grad = grad.contiguous().clone()  # accumulated in place, block by block
-        weight_ = weight.to(grad.dtype)
-        grad_weight = torch.empty_like(weight_)
+        dtype = outputs[0].dtype  # the forward's one dtype
+        # accumulated in place, block by block
+        grad = grad.to(dtype, memory_format=torch.contiguous_format, copy=True)
+        weight_, scale_, shift_ = (t.to(dtype) for t in (weight, scale, shift))
+        want_weight, _, want_scale, want_shift = ctx.needs_input_grad[1:]
+        grad_weight = torch.empty_like(weight_) if want_weight else None
         grad_scale, grad_shift = [], []
         for block in reversed(range(blocks)):
             grad_y, grad_scale_, grad_shift_ = torch.ops.aten.native_layer_norm_backward(
                 grad, outputs[block], [features], means[block], rstds[block],
-                scale[block], shift[block], [True, True, True],
+                scale_[block], shift_[block], [True, want_scale, want_shift],
             )  # fmt: skip
             grad_y = grad_y.view(frames, -1)
-            torch.mm(grad_y, inputs[block].view(frames, -1).T, out=grad_weight[block])
+            if grad_weight is not None:
+                torch.mm(grad_y, inputs[block].view(frames, -1).T, out=grad_weight[block])
             grad.view(frames, -1).addmm_(weight_[block].T, grad_y)
             grad_scale.append(grad_scale_)
             grad_shift.append(grad_shift_)
         return (
             grad,
-            grad_weight.to(weight.dtype),
-            torch.zeros_like(bias),
-            torch.stack(grad_scale[::-1]).to(scale.dtype),
-            torch.stack(grad_shift[::-1]).to(shift.dtype),
+            None if grad_weight is None else grad_weight.to(weight.dtype),
+            torch.zeros_like(bias) if ctx.needs_input_grad[2] else None,
+            torch.stack(grad_scale[::-1]).to(scale.dtype) if want_scale else None,
+            torch.stack(grad_shift[::-1]).to(shift.dtype) if want_shift else None,
         )

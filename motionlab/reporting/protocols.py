@@ -195,13 +195,14 @@ def paired_average(
 ) -> tuple[np.ndarray, np.ndarray] | None:  # fmt: skip
     """The average over ``actions`` of ``rows[1]`` minus ``rows[0]``, window by window, and
     its interval with each action's windows resampled together for both rows: (ms,), (2,
-    ms); None where an action's windows differ between them (seeds averaged)."""
+    ms); None where an action's windows or horizons differ between them. Several seeds:
+    their per-window errors are averaged first, so the interval is over windows only."""
     differences = {}
     for action in sorted(actions):
-        a, b = (cells[(protocol, metric, row, action)].windows() for row in rows)
-        if a.shape != b.shape:
+        a, b = (cells[(protocol, metric, row, action)] for row in rows)
+        if a.ms != b.ms or a.windows().shape != b.windows().shape:
             return None
-        differences[action] = b - a
+        differences[action] = b.windows() - a.windows()
     mean = np.mean([d.mean(axis=0) for d in differences.values()], axis=0)
     return mean, average_interval(differences, bootstrap)
 
@@ -230,8 +231,7 @@ def ranking_section(
         for (p, scored, row), (ms, mean, bounds, covered) in average.items():
             if p == protocol and scored == metric and RANKING_MS in ms:
                 i = ms.index(RANKING_MS)
-                entries.append((mean[i], row, bounds[:, i], covered))
-                entries_ms = ms
+                entries.append((mean[i], row, bounds[:, i], covered, ms))
         if not entries:
             continue
         largest = max((e[3] for e in entries), key=lambda c: (len(c), sorted(c)))
@@ -239,10 +239,10 @@ def ranking_section(
         left_out = sorted(e[1] for e in entries if e[3] != largest)
         entries = [e for e in entries if e[3] == largest]
         entries.sort(key=lambda e: (e[0], e[1]))
-        orders[protocol] = [row for _, row, _, _ in entries]
+        orders[protocol] = [row for _, row, *_ in entries]
         ranked = " < ".join(
             f"{row} {m:.{digits}f} [{b[0]:.{digits}f}, {b[1]:.{digits}f}]"
-            for m, row, b, _ in entries
+            for m, row, b, *_ in entries
         )
         overlapping = []
         for a, b in zip(entries, entries[1:], strict=False):
@@ -250,9 +250,9 @@ def ranking_section(
                 continue
             paired = paired_average(cells, protocol, metric, (a[1], b[1]), largest, bootstrap)
             if paired is None:
-                overlapping.append(f"{a[1]} / {b[1]} (not paired: other windows)")
+                overlapping.append(f"{a[1]} / {b[1]} (not paired: other windows or horizons)")
                 continue
-            i = entries_ms.index(RANKING_MS)
+            i = a[4].index(RANKING_MS)
             mean, low, high = paired[0][i], *paired[1][:, i]
             verdict = "the order holds" if low > 0 else "not resolved"
             overlapping.append(

@@ -40,8 +40,8 @@ def check_checkpoint(key: str, path: str) -> None:
         state = torch.load(path, map_location="cpu", weights_only=True, mmap=True)
     except Exception as error:  # truncated, not a zip, not a torch file...
         raise ConfigError(
-            f"{key}={path}: not a readable checkpoint ({type(error).__name__}); point "
-            f"{key}= at a .ckpt that motionlab.train wrote"
+            f"{key}={path}: not a checkpoint that reads as weights only "
+            f"({type(error).__name__}); point {key}= at a .ckpt that motionlab.train wrote"
         ) from None
     if not isinstance(state, dict) or not {"state_dict", "hyper_parameters"} <= state.keys():
         raise ConfigError(f"{key}={path}: a torch file, but not a motionlab training checkpoint")

@@ -73,3 +73,28 @@ def test_evaluation_follows_the_models_device(synthetic_folder):
     for action, values in on_cpu["actions"].items():
         for ms, value in values.items():
             assert on_device["actions"][action][ms] == pytest.approx(value, rel=1e-4)
+
+
+def test_simlpes_fast_backward_under_bf16_autocast_on_the_device():
+    """The hand-written block backward under the device's own autocast rules (on a GPU
+    they differ from the CPU's: the layer norm is among its fp32 operations)."""
+    from motionlab.models.simlpe import SiMLPe
+
+    torch.manual_seed(0)
+    model = SiMLPe(66, blocks=3).to(DEVICE)
+    with torch.no_grad():
+        for parameter in model.parameters():
+            parameter.add_(0.1 * torch.randn_like(parameter))
+    observed = (300 * torch.randn(8, 50, 66).cumsum(1) / 10).to(DEVICE)
+    targets = observed[:, -10:].flip(1)
+    grads = {}
+    for impl in ("reference", "fast"):
+        model.impl = impl
+        model.zero_grad()
+        with torch.autocast(DEVICE, dtype=torch.bfloat16):
+            predicted = model(observed, 10)
+        model.loss(predicted.float(), targets).backward()
+        grads[impl] = [p.grad.detach().cpu().double() for p in model.parameters()]
+    scale = max(g.norm() for g in grads["reference"])
+    for fast, reference in zip(grads["fast"], grads["reference"], strict=True):
+        assert (fast - reference).norm() <= 0.02 * reference.norm() + 1e-3 * scale

@@ -33,7 +33,10 @@ def test_a_small_difference_on_the_same_hard_and_easy_windows_is_resolved() -> N
     cells = cells_of(
         {
             "A": hardness,
-            "B": {a: h + 0.1 + 0.01 * rng.standard_normal(h.shape) for a, h in hardness.items()},
+            # worse by 0.1 at 400 ms only, so the ranking's horizon is the one read
+            "B": {
+                a: h + [0.0, 0.1] + 0.01 * rng.standard_normal(h.shape) for a, h in hardness.items()
+            },
         }
     )
     line = neighbours_line(cells)
@@ -54,4 +57,6 @@ def test_rows_scored_on_other_windows_are_not_paired() -> None:
     rng = np.random.default_rng(2)
     a = {"w": 1 + rng.random((200, len(MS)))}
     b = {"w": 1.01 + rng.random((150, len(MS)))}
-    assert "A / B (not paired: other windows)" in neighbours_line(cells_of({"A": a, "B": b}))
+    assert "A / B (not paired: other windows or horizons)" in neighbours_line(
+        cells_of({"A": a, "B": b})
+    )
