@@ -204,21 +204,28 @@ def run_blocks(
     kept: list[list[torch.Tensor]] | None = None,
 ) -> torch.Tensor:
     """The residual blocks ``x + LN(W x)`` on (time, batch, features) activations; ``bias``
-    is not added (see :class:`BlockStack`). Everything runs in the activations' dtype, with
-    autocast off: its rules differ by device (on a GPU it would run the norm in fp32 and
-    turn the residual stream fp32 after the first block), and one dtype throughout is what
-    the hand-written backward expects. ``kept``: four lists that receive each block's
-    input, FC output and the norm's mean and reciprocal deviation, for the backward."""
+    is not added (see :class:`BlockStack`). The FC products run in the activations' dtype
+    (bf16 under autocast); the residual stream and the layer norm in the parameters'
+    (fp32), as autocast itself treats a norm: 48 residual sums in bf16, or a norm scale
+    rounded to bf16 (its Adam steps vanish below bf16's resolution near 1), train visibly
+    worse. Autocast is off inside, as its rules differ by device; the dtypes are set here.
+    Returns the stream, in the parameters' dtype. ``kept``: four lists that receive each
+    block's product input, FC output and the norm's mean and reciprocal deviation, for
+    the backward."""
     frames, batch, features = x.shape
-    weight, scale, shift = (t.to(x.dtype) for t in (weight, scale, shift))
+    low, stream = x.dtype, scale.dtype
+    weight = weight.to(low)
+    x = x.to(stream)
     with torch.autocast(x.device.type, enabled=False):
         for block in range(weight.shape[0]):
-            y = torch.mm(weight[block], x.view(frames, -1)).view(frames, batch, features)
+            x_low = x.to(low)
+            y = torch.mm(weight[block], x_low.view(frames, -1))
+            y = y.view(frames, batch, features).to(stream)
             z, mean, rstd = torch.ops.aten.native_layer_norm(
                 y, [features], scale[block], shift[block], EPS
             )
             if kept is not None:
-                for part, tensor in zip(kept, (x, y, mean, rstd), strict=True):
+                for part, tensor in zip(kept, (x_low, y, mean, rstd), strict=True):
                     part.append(tensor)
             x = z.add_(x)
     return x
@@ -232,7 +239,7 @@ class BlockStack(torch.autograd.Function):
 
     ``bias`` is taken for its gradient only, which is exactly zero: adding it before the
     layer norm over features would add one constant to every feature of a coefficient,
-    which the norm removes. Under autocast everything runs in the activations' dtype
+    which the norm removes. Under autocast the products run in bf16 and the rest in fp32
     (:func:`run_blocks`); gradients come back in each parameter's own dtype. Not written
     for ``torch.func`` transforms (no vmap or forward-mode rule).
     """
@@ -258,26 +265,29 @@ class BlockStack(torch.autograd.Function):
         blocks = weight.shape[0]
         inputs, outputs, means, rstds = (saved[i * blocks : (i + 1) * blocks] for i in range(4))
         frames, batch, features = grad.shape
-        dtype = outputs[0].dtype  # the forward's one dtype
+        low, stream = inputs[0].dtype, scale.dtype  # the products', the stream's
         # accumulated in place, block by block
-        grad = grad.to(dtype, memory_format=torch.contiguous_format, copy=True)
-        weight_, scale_, shift_ = (t.to(dtype) for t in (weight, scale, shift))
+        grad = grad.to(stream, memory_format=torch.contiguous_format, copy=True)
+        weight_ = weight.to(low)
         want_weight, _, want_scale, want_shift = ctx.needs_input_grad[1:]
         grad_weight = torch.empty_like(weight_) if want_weight else None
         grad_scale, grad_shift = [], []
         for block in reversed(range(blocks)):
             grad_y, grad_scale_, grad_shift_ = torch.ops.aten.native_layer_norm_backward(
                 grad, outputs[block], [features], means[block], rstds[block],
-                scale_[block], shift_[block], [True, want_scale, want_shift],
+                scale[block], shift[block], [True, want_scale, want_shift],
             )  # fmt: skip
-            grad_y = grad_y.view(frames, -1)
+            grad_y = grad_y.view(frames, -1).to(low)
             if grad_weight is not None:
                 torch.mm(grad_y, inputs[block].view(frames, -1).T, out=grad_weight[block])
-            grad.view(frames, -1).addmm_(weight_[block].T, grad_y)
+            if low == stream:
+                grad.view(frames, -1).addmm_(weight_[block].T, grad_y)
+            else:
+                grad.view(frames, -1).add_(torch.mm(weight_[block].T, grad_y))
             grad_scale.append(grad_scale_)
             grad_shift.append(grad_shift_)
         return (
-            grad,
+            grad.to(low),
             None if grad_weight is None else grad_weight.to(weight.dtype),
             torch.zeros_like(bias) if ctx.needs_input_grad[2] else None,
             torch.stack(grad_scale[::-1]).to(scale.dtype) if want_scale else None,

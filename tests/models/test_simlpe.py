@@ -91,6 +91,20 @@ def test_under_bf16_autocast_the_fast_layout_trains_like_the_reference() -> None
         assert (fast - reference).norm() <= 0.02 * reference.norm() + 1e-3 * scale
 
 
+def test_under_bf16_autocast_the_norm_scale_is_not_rounded_to_bf16() -> None:
+    """Only the products run in bf16. Adam moves the norm's scale, which sits near 1, by
+    steps far below bf16's resolution there (1/128): rounded to bf16, such a step would
+    not reach the forecast at all, and the scale would not train."""
+    model = trained_looking(dtype=torch.float32)
+    observed, _ = windows(dtype=torch.float32)
+    with torch.no_grad(), torch.autocast("cpu", dtype=torch.bfloat16):
+        model.norm_scale.fill_(1.0)
+        before = model(observed, 10)
+        model.norm_scale.add_(1e-3)
+        after = model(observed, 10)
+    assert not torch.equal(before, after)
+
+
 def test_the_dct_is_orthonormal_and_its_first_row_is_the_mean() -> None:
     dct = dct_matrix(50)
     torch.testing.assert_close(dct @ dct.T, torch.eye(50, dtype=torch.float64))
