@@ -206,9 +206,10 @@ def run_blocks(
     """The residual blocks ``x + LN(W x)`` on (time, batch, features) activations; ``bias``
     is not added (see :class:`BlockStack`). The FC products run in the activations' dtype
     (bf16 under autocast); the residual stream and the layer norm in the parameters'
-    (fp32), as autocast itself treats a norm: 48 residual sums in bf16, or a norm scale
-    rounded to bf16 (its Adam steps vanish below bf16's resolution near 1), train visibly
-    worse. Autocast is off inside, as its rules differ by device; the dtypes are set here.
+    (fp32), as autocast itself treats a norm: a norm scale rounded to bf16 cannot take
+    Adam's steps, far below bf16's resolution near 1 (``benchmarks/README.md`` has the
+    shortened bf16 runs). Autocast is off inside, as its rules differ by device; the
+    dtypes are set here.
     Returns the stream, in the parameters' dtype. ``kept``: four lists that receive each
     block's product input, FC output and the norm's mean and reciprocal deviation, for
     the backward."""
