@@ -146,8 +146,10 @@ class SiMLPe(Forecaster):
         x = self.fc_in((self.dct @ time_major).view(frames, batch, features))
         stack = (self.temporal_weight, self.temporal_bias, self.norm_scale, self.norm_shift)
         # without a backward to come nothing is kept: each block's activations are freed
-        backward = torch.is_grad_enabled() and any(t.requires_grad for t in (x, *stack))
-        x = (BlockStack.apply if backward else run_blocks)(x, *stack)
+        if torch.is_grad_enabled() and any(t.requires_grad for t in (x, *stack)):
+            x = BlockStack.apply(x, *stack)
+        else:
+            x = run_blocks(x, self.temporal_weight, self.norm_scale, self.norm_shift)
         y = self.fc_out(x).view(frames, columns)
         out = self.dct.T[: self.output_frames] @ y
         return out.view(self.output_frames, batch, features).transpose(0, 1)
@@ -198,13 +200,12 @@ class SiMLPe(Forecaster):
 def run_blocks(
     x: torch.Tensor,
     weight: torch.Tensor,
-    bias: torch.Tensor,
     scale: torch.Tensor,
     shift: torch.Tensor,
     kept: list[list[torch.Tensor]] | None = None,
 ) -> torch.Tensor:
-    """The residual blocks ``x + LN(W x)`` on (time, batch, features) activations; ``bias``
-    is not added (see :class:`BlockStack`). The FC products run in the activations' dtype
+    """The residual blocks ``x + LN(W x)`` on (time, batch, features) activations, without
+    the FC bias (see :class:`BlockStack`). The FC products run in the activations' dtype
     (bf16 under autocast); the residual stream and the layer norm in the parameters'
     (fp32), as autocast itself treats a norm: a norm scale rounded to bf16 cannot take
     Adam's steps, far below bf16's resolution near 1 (``benchmarks/README.md`` has the
@@ -255,7 +256,7 @@ class BlockStack(torch.autograd.Function):
         shift: torch.Tensor,
     ) -> torch.Tensor:
         kept: list[list[torch.Tensor]] = [[], [], [], []]
-        x = run_blocks(x, weight, bias, scale, shift, kept)
+        x = run_blocks(x, weight, scale, shift, kept)
         ctx.save_for_backward(weight, bias, scale, shift, *(t for part in kept for t in part))
         return x
 
@@ -291,6 +292,6 @@ class BlockStack(torch.autograd.Function):
             grad.to(low),
             None if grad_weight is None else grad_weight.to(weight.dtype),
             torch.zeros_like(bias) if ctx.needs_input_grad[2] else None,
-            torch.stack(grad_scale[::-1]).to(scale.dtype) if want_scale else None,
-            torch.stack(grad_shift[::-1]).to(shift.dtype) if want_shift else None,
+            torch.stack(grad_scale[::-1]) if want_scale else None,  # in the stream's dtype
+            torch.stack(grad_shift[::-1]) if want_shift else None,
         )

@@ -200,9 +200,10 @@ def paired_average(
     differences = {}
     for action in sorted(actions):
         a, b = (cells[(protocol, metric, row, action)] for row in rows)
-        if a.ms != b.ms or a.windows().shape != b.windows().shape:
+        errors_a, errors_b = a.windows(), b.windows()
+        if a.ms != b.ms or errors_a.shape != errors_b.shape:
             return None
-        differences[action] = b.windows() - a.windows()
+        differences[action] = errors_b - errors_a
     mean = np.mean([d.mean(axis=0) for d in differences.values()], axis=0)
     return mean, average_interval(differences, bootstrap)
 
@@ -231,7 +232,7 @@ def ranking_section(
         for (p, scored, row), (ms, mean, bounds, covered) in average.items():
             if p == protocol and scored == metric and RANKING_MS in ms:
                 i = ms.index(RANKING_MS)
-                entries.append((mean[i], row, bounds[:, i], covered, ms))
+                entries.append((mean[i], row, bounds[:, i], covered, i))
         if not entries:
             continue
         largest = max((e[3] for e in entries), key=lambda c: (len(c), sorted(c)))
@@ -252,7 +253,7 @@ def ranking_section(
             if paired is None:
                 overlapping.append(f"{a[1]} / {b[1]} (not paired: other windows or horizons)")
                 continue
-            i = a[4].index(RANKING_MS)
+            i = a[4]  # the same horizons for both: paired_average checks
             mean, low, high = paired[0][i], *paired[1][:, i]
             verdict = "the order holds" if low > 0 else "not resolved"
             overlapping.append(
