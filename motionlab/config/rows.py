@@ -10,6 +10,7 @@ seed does not change the row. A run on synthetic data is no row of the paper's.
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Iterator
 from contextlib import contextmanager
 from functools import cache
@@ -21,6 +22,7 @@ from hydra.core.global_hydra import GlobalHydra
 from omegaconf import DictConfig, OmegaConf
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
+log = logging.getLogger(__name__)
 #: The data keys that change what is trained (not where the files are, nor the cache).
 DATA_KEYS = (
     "actions",
@@ -111,5 +113,10 @@ def row_of(cfg: DictConfig) -> str | None:
         return f"{cfg.row} (synthetic data)" if cfg.row else None
     matched = paper_row(cfg)
     if matched is not None:
+        if cfg.row and cfg.row != matched:  # a study label on what is the paper's row
+            log.warning(
+                f'row="{cfg.row}" ignored: this configuration trains the paper\'s row '
+                f'"{matched}" and is reported as it (a study changes what it trains)'
+            )
         return matched
     return cfg.row if cfg.row and cfg.row not in paper_rows() else None

@@ -115,7 +115,7 @@ class CheckpointOnInterrupt(L.Callback):
         if not signum:
             return
         path = (self.dirpath / "last.ckpt").absolute()
-        trainer.save_checkpoint(path)
+        trainer.save_checkpoint(path, weights_only=False)  # the full state: a resume needs it
         if trainer.is_global_zero:
             name = signal.Signals(signum).name
             print(

@@ -3,6 +3,7 @@ written (no ``+`` for a key the project defines), and each group builds its obje
 
 from __future__ import annotations
 
+import logging
 import re
 import shlex
 from pathlib import Path
@@ -130,3 +131,16 @@ def test_a_changed_preset_is_no_longer_its_row_and_synthetic_runs_are_marked() -
     synthetic = compose_config("train", "experiment=residual_sup_ma", "data=synthetic")
     assert row_of(synthetic) == "Residual sup. (MA) (synthetic data)"
     assert row_of(synthetic) not in paper_rows()
+
+
+def test_a_study_label_on_a_paper_rows_configuration_is_named_as_ignored(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    labelled = compose_config("train", "experiment=residual_sup_ma", "row=mine")
+    with caplog.at_level(logging.WARNING, logger="motionlab.config.rows"):
+        assert row_of(labelled) == "Residual sup. (MA)"
+    assert 'row="mine" ignored' in caplog.text and '"Residual sup. (MA)"' in caplog.text
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="motionlab.config.rows"):
+        row_of(compose_config("train", "experiment=residual_sup_ma"))
+    assert not caplog.text

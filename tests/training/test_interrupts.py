@@ -204,6 +204,7 @@ def test_a_signalled_command_resumes_to_the_uninterrupted_weights(
     last = run_dir / "checkpoints" / "last.ckpt"
     [line] = [line for line in err.splitlines() if "resume with: " in line]
     assert line.startswith(f"{signum.name} at step {step}: saved {last}; ")
+    assert "weights_only" not in err  # the full state is saved on purpose: nothing to warn of
     command = shlex.split(line.split("resume with: ", 1)[1])
     assert command[:4] == ["python", "-m", "motionlab.train", f"ckpt_path={last}"]
 
