@@ -28,7 +28,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from motionlab.config.checks import TRAIN_RULES, check
 from motionlab.config.friendly import friendly_errors
-from motionlab.config.resume import checkpoint_and_run, resumed
+from motionlab.config.resume import checkpoint_and_run, resumed, started_as
 from motionlab.config.rows import row_of
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import Evaluation
@@ -102,7 +102,11 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path, weights_only=True)
     if not trainer.is_global_zero:  # data-parallel: one process evaluates and writes
         return {}
-    made = provenance(module.device, str(trainer.precision), started, code, resumed_from=ckpt_path)
+    first = started_as(run_dir) if ckpt_path else None  # the command the run began with
+    began = {"started_as": " ".join(["python -m motionlab.train", *first[0]])} if first else {}
+    made = provenance(
+        module.device, str(trainer.precision), started, code, resumed_from=ckpt_path, **began
+    )
     return _final_results(
         module, datamodule, cfg, made, step=trainer.global_step, checkpoint="final"
     )
@@ -145,8 +149,10 @@ def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
         name = str(hydra_cfg.sweep.subdir)
     else:
         trained_on = results.get("trained_on", "all")
+        first = started_as(Path(str(cfg.paths.run_dir)))  # a resumed run's own preset
+        experiment = first[1] if first else hydra_cfg.runtime.choices.get("experiment")
         name = job_name(
-            hydra_cfg.runtime.choices.get("experiment") or "run",
+            experiment or "run",
             trained_on if isinstance(trained_on, str) and trained_on != "all" else None,
             int(cfg.seed) if results.get("step") else None,  # baselines have no seed
         )

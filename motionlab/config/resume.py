@@ -92,3 +92,16 @@ def _value(cfg: DictConfig, key: str) -> object:
     """The resolved value at ``key`` (a group's whole node for a group choice)."""
     node = OmegaConf.select(cfg, key, default=None, throw_on_resolution_failure=False)
     return OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
+
+
+def started_as(run: Path) -> tuple[list[str], str | None] | None:
+    """The overrides of the command that started the run in folder ``run`` and the
+    ``experiment`` preset it chose (from Hydra's saved ``.hydra``), or None where the
+    folder has none: a resumed run's record and provenance name the run, not the resume."""
+    saved = run / ".hydra"
+    if not (saved / "overrides.yaml").is_file() or not (saved / "hydra.yaml").is_file():
+        return None
+    overrides = [str(o) for o in OmegaConf.load(saved / "overrides.yaml")]
+    choices = OmegaConf.load(saved / "hydra.yaml").hydra.runtime.choices
+    experiment = choices.get("experiment")
+    return overrides, None if experiment is None else str(experiment)

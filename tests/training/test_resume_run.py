@@ -89,3 +89,32 @@ def test_the_resumed_progress_bar_counts_the_runs_steps(tmp_path: Path, cli) -> 
     assert counted and " 6/6 " in counted[-1], bars
     assert " 5/6 " in counted[0] or " 4/6 " in counted[0], bars  # from the restored step
     assert not any(" 1/6 " in bar for bar in counted), bars  # not from zero
+
+
+def test_a_resumed_run_is_recorded_and_described_as_the_run_it_continues(
+    tmp_path: Path, command
+) -> None:
+    """Resumed with nothing but its folder, a run keeps its preset's record folder and says
+    which command began it (the resume's own command line names no preset)."""
+    began = ["experiment=residual_sup_ma", *TINY, "trainer.max_steps=4"]
+    run = tmp_path / "run"
+    done = command("motionlab.train", *began, f"hydra.run.dir={run}", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr[-2000:]
+    record = tmp_path / "record"
+    again = command(
+        "motionlab.train",
+        f"ckpt_path={run}",
+        "trainer.max_steps=6",
+        f"record={record}",
+        cwd=tmp_path,
+    )
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert [p.parent.relative_to(record) for p in record.rglob("results.json")] == [
+        Path("residual_sup_ma/seed0")
+    ]
+    made = json.loads((record / "residual_sup_ma/seed0/results.json").read_text())["provenance"]
+    assert made["started_as"] == " ".join(["python -m motionlab.train", *began])  # hydra.* aside
+    assert (
+        made["command"]
+        == f"python -m motionlab.train ckpt_path={run} trainer.max_steps=6 record={record}"
+    )
