@@ -31,8 +31,10 @@ def test_every_recorded_run_says_how_it_was_made() -> None:
             assert made[key] not in (None, ""), (file, key)
         if results.get("step") and results["model"] == "siMLPe":  # its own recipe, in full
             assert results["step"] == 40_000 and results["seed"] == 0, file
-        elif results.get("step"):  # the paper's trained rows: the record's budget
-            assert results["step"] == 10_000 and made["precision"] == "bf16-mixed", file
+        elif results.get("step"):  # the paper's trained rows: the record's budget, in
+            # bf16-mixed or fp32 (equal at this budget: benchmarks/README.md)
+            assert results["step"] == 10_000, file
+            assert made["precision"] in ("bf16-mixed", "32-true"), file
             assert results["seed"] == 0, file
 
 
