@@ -102,8 +102,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path, weights_only=True)
     if not trainer.is_global_zero:  # data-parallel: one process evaluates and writes
         return {}
-    first = started_as(run_dir) if ckpt_path else None  # the command the run began with
-    began = {"started_as": " ".join(["python -m motionlab.train", *first[0]])} if first else {}
+    first = started_as(cfg)  # a resumed run folder: the command the run began with
+    began = (
+        {"started_as": " ".join(["python -m motionlab.train", *first.overrides])} if first else {}
+    )
     made = provenance(
         module.device, str(trainer.precision), started, code, resumed_from=ckpt_path, **began
     )
@@ -145,12 +147,14 @@ def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
     from hydra.core.hydra_config import HydraConfig
 
     hydra_cfg = HydraConfig.get()
+    first = started_as(cfg)  # a resumed run is recorded as the run it continues
     if hydra_cfg.mode is not None and hydra_cfg.mode.name == "MULTIRUN":
         name = str(hydra_cfg.sweep.subdir)
+    elif first is not None and first.sweep_job is not None:
+        name = first.sweep_job
     else:
         trained_on = results.get("trained_on", "all")
-        first = started_as(Path(str(cfg.paths.run_dir)))  # a resumed run's own preset
-        experiment = first[1] if first else hydra_cfg.runtime.choices.get("experiment")
+        experiment = first.experiment if first else hydra_cfg.runtime.choices.get("experiment")
         name = job_name(
             experiment or "run",
             trained_on if isinstance(trained_on, str) and trained_on != "all" else None,

@@ -11,6 +11,7 @@ repeats the run's own value is no change and is accepted.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
@@ -94,14 +95,30 @@ def _value(cfg: DictConfig, key: str) -> object:
     return OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
 
 
-def started_as(run: Path) -> tuple[list[str], str | None] | None:
-    """The overrides of the command that started the run in folder ``run`` and the
-    ``experiment`` preset it chose (from Hydra's saved ``.hydra``), or None where the
-    folder has none: a resumed run's record and provenance name the run, not the resume."""
-    saved = run / ".hydra"
-    if not (saved / "overrides.yaml").is_file() or not (saved / "hydra.yaml").is_file():
+@dataclass(frozen=True)
+class RunStart:
+    """How a run folder's run began, from Hydra's saved ``.hydra``: what a resumed run's
+    record and provenance name (the resume's own command line names no preset)."""
+
+    overrides: list[str]
+    experiment: str | None
+    sweep_job: str | None  # the job's folder in its sweep, for a job of a multirun
+
+
+def started_as(cfg: DictConfig) -> RunStart | None:
+    """How the run that ``cfg`` resumes (``ckpt_path=`` a run folder or a checkpoint in
+    one) began; None for a fresh run or a bare checkpoint."""
+    if not cfg.get("ckpt_path"):
         return None
-    overrides = [str(o) for o in OmegaConf.load(saved / "overrides.yaml")]
-    choices = OmegaConf.load(saved / "hydra.yaml").hydra.runtime.choices
-    experiment = choices.get("experiment")
-    return overrides, None if experiment is None else str(experiment)
+    run = checkpoint_and_run(str(cfg.ckpt_path))[1]
+    saved = None if run is None else run / ".hydra"
+    if saved is None or not (saved / "overrides.yaml").is_file():
+        return None
+    hydra_cfg = OmegaConf.load(saved / "hydra.yaml").hydra
+    experiment = hydra_cfg.runtime.choices.get("experiment")
+    multirun = hydra_cfg.mode is not None and str(hydra_cfg.mode) == "MULTIRUN"
+    return RunStart(
+        overrides=[str(o) for o in OmegaConf.load(saved / "overrides.yaml")],
+        experiment=None if experiment is None else str(experiment),
+        sweep_job=str(hydra_cfg.sweep.subdir) if multirun else None,
+    )

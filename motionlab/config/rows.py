@@ -115,8 +115,10 @@ def row_of(cfg: DictConfig) -> str | None:
     if matched is not None:
         if cfg.row and cfg.row != matched:  # a study label on what is the paper's row
             log.warning(
-                f'row="{cfg.row}" ignored: this configuration trains the paper\'s row '
-                f'"{matched}" and is reported as it (a study changes what it trains)'
+                'row="%s" ignored: this configuration trains the paper\'s row "%s" and is '
+                "reported as it (a study changes what it trains)",
+                cfg.row,
+                matched,
             )
         return matched
     return cfg.row if cfg.row and cfg.row not in paper_rows() else None

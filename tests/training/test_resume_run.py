@@ -6,6 +6,9 @@ import json
 from pathlib import Path
 
 import pytest
+from omegaconf import OmegaConf
+
+from motionlab.config.resume import started_as
 
 TINY = [
     "data=synthetic",
@@ -118,3 +121,22 @@ def test_a_resumed_run_is_recorded_and_described_as_the_run_it_continues(
         made["command"]
         == f"python -m motionlab.train ckpt_path={run} trainer.max_steps=6 record={record}"
     )
+
+
+def test_a_sweep_jobs_folder_resumed_keeps_its_job_name_and_a_bare_checkpoint_has_none(
+    tmp_path: Path,
+) -> None:
+    run = tmp_path / "sweep" / "residual_sa" / "walking" / "seed0" / "optim.lr=0.005"
+    (run / ".hydra").mkdir(parents=True)
+    (run / ".hydra" / "config.yaml").write_text("seed: 0\n")
+    (run / ".hydra" / "overrides.yaml").write_text("- experiment=residual_sa\n- optim.lr=0.005\n")
+    (run / ".hydra" / "hydra.yaml").write_text(
+        "hydra:\n  mode: MULTIRUN\n  sweep:\n    subdir: residual_sa/walking/seed0/optim.lr=0.005\n"
+        "  runtime:\n    choices:\n      experiment: residual_sa\n"
+    )
+    began = started_as(OmegaConf.create({"ckpt_path": str(run)}))
+    assert began is not None and began.sweep_job == "residual_sa/walking/seed0/optim.lr=0.005"
+    assert began.overrides == ["experiment=residual_sa", "optim.lr=0.005"]
+    bare = tmp_path / "elsewhere" / "model.ckpt"
+    assert started_as(OmegaConf.create({"ckpt_path": str(bare)})) is None
+    assert started_as(OmegaConf.create({"ckpt_path": None})) is None
