@@ -1,7 +1,8 @@
 # @package _global_
 # The reproduction record in results/ (RESULTS.md is its report): every trained row of
 # Tables 1 and 2 at 10,000 steps, seed 0, bf16-mixed, on the actions that have test
-# recordings in the shared partial release, and the baselines:
+# recordings in the shared partial release, and the baselines (the committed record keeps
+# Residual unsup. (MA) in fp32, scored under every protocol: results/notes.md gives why):
 #   python -m motionlab.train +table=record
 #   python -m motionlab.report results --markdown RESULTS.md
 # Jobs already in results/ are skipped, so the same command completes a record begun on

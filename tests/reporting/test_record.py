@@ -12,6 +12,8 @@ from motionlab.reporting.paper import write_report
 
 REPO = Path(__file__).resolve().parents[2]
 RECORD = REPO / "results"
+#: The paper row the record keeps in fp32, scored under every protocol (results/notes.md).
+FP32_ROW = "Residual unsup. (MA)"
 
 
 def recorded() -> list[Path]:
@@ -32,9 +34,10 @@ def test_every_recorded_run_says_how_it_was_made() -> None:
         if results.get("step") and results["model"] == "siMLPe":  # its own recipe, in full
             assert results["step"] == 40_000 and results["seed"] == 0, file
         elif results.get("step"):  # the paper's trained rows: the record's budget, in
-            # bf16-mixed or fp32 (equal at this budget: benchmarks/README.md)
+            # bf16-mixed but the one rerun in fp32 for 3D (equal: benchmarks/README.md)
             assert results["step"] == 10_000, file
-            assert made["precision"] in ("bf16-mixed", "32-true"), file
+            fp32 = results["row"] == FP32_ROW
+            assert made["precision"] == ("32-true" if fp32 else "bf16-mixed"), file
             assert results["seed"] == 0, file
 
 
