@@ -103,11 +103,13 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     if not trainer.is_global_zero:  # data-parallel: one process evaluates and writes
         return {}
     first = started_as(cfg)  # a resumed run folder: the command the run began with
-    began = (
-        {"started_as": " ".join(["python -m motionlab.train", *first.overrides])} if first else {}
-    )
     made = provenance(
-        module.device, str(trainer.precision), started, code, resumed_from=ckpt_path, **began
+        module.device,
+        str(trainer.precision),
+        started,
+        code,
+        began_with=first.overrides if first else None,
+        resumed_from=ckpt_path,
     )
     return _final_results(
         module, datamodule, cfg, made, step=trainer.global_step, checkpoint="final"

@@ -111,14 +111,15 @@ def started_as(cfg: DictConfig) -> RunStart | None:
     if not cfg.get("ckpt_path"):
         return None
     run = checkpoint_and_run(str(cfg.ckpt_path))[1]
-    saved = None if run is None else run / ".hydra"
-    if saved is None or not (saved / "overrides.yaml").is_file():
+    if run is None:
         return None
-    hydra_cfg = OmegaConf.load(saved / "hydra.yaml").hydra
-    experiment = hydra_cfg.runtime.choices.get("experiment")
-    multirun = hydra_cfg.mode is not None and str(hydra_cfg.mode) == "MULTIRUN"
+    hydra_file, overrides_file = run / ".hydra" / "hydra.yaml", run / ".hydra" / "overrides.yaml"
+    if not (hydra_file.is_file() and overrides_file.is_file()):  # e.g. only config.yaml kept
+        return None
+    saved = OmegaConf.load(hydra_file).hydra
+    experiment = saved.runtime.choices.get("experiment")
     return RunStart(
-        overrides=[str(o) for o in OmegaConf.load(saved / "overrides.yaml")],
+        overrides=[str(o) for o in OmegaConf.load(overrides_file)],
         experiment=None if experiment is None else str(experiment),
-        sweep_job=str(hydra_cfg.sweep.subdir) if multirun else None,
+        sweep_job=str(saved.sweep.subdir) if saved.get("mode") == "MULTIRUN" else None,
     )

@@ -58,7 +58,7 @@ def sweep_job() -> dict[str, str]:
         return {}
     job = {"job": str(hydra_cfg.sweep.subdir)}
     if Path(sys.argv[0]).stem == "train":  # in the launching process (not a launcher worker)
-        job["sweep_command"] = " ".join(["python", "-m", _module_name(), *sys.argv[1:]])
+        job["sweep_command"] = _command(sys.argv[1:])
     return job
 
 
@@ -75,17 +75,21 @@ def provenance(
     precision: str | None,
     started: datetime,
     code: dict[str, Any],
+    began_with: list[str] | None = None,
     **extra: Any,
 ) -> dict[str, Any]:
     """Everything needed to say how a results file was made, and to make it again.
 
     ``code`` is :func:`git_commit` read when the job started: the checkout may move on
-    while a long run holds the code it imported.
+    while a long run holds the code it imported. ``began_with``: for a resumed run, the
+    overrides of the command that began it (``started_as``), since this command's name
+    only the run folder.
     """
     finished = datetime.now(timezone.utc)
+    began = {} if began_with is None else {"started_as": _command(began_with)}
     return {
         **code,
-        "command": " ".join(["python", "-m", _module_name(), *hydra_overrides()]),
+        "command": _command(hydra_overrides()),
         "overrides": hydra_overrides(),
         **sweep_job(),
         "device": describe_device(device),
@@ -94,8 +98,14 @@ def provenance(
         "python": platform.python_version(),
         "started": started.isoformat(timespec="seconds"),
         "wall_s": round((finished - started).total_seconds(), 1),
+        **began,
         **extra,
     }
+
+
+def _command(arguments: list[str]) -> str:
+    """``python -m <this module> arguments...``, as the command line was typed."""
+    return " ".join(["python", "-m", _module_name(), *arguments])
 
 
 def _module_name() -> str:
