@@ -33,38 +33,18 @@ from motionlab.config.rows import row_of
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import Evaluation
 from motionlab.models.contract import is_trainable
+from motionlab.training.build import build
+from motionlab.training.campaign import Job
 from motionlab.training.checkpoints import AtomicCheckpointIO, check_checkpoint
 from motionlab.training.curves import write_curves
 from motionlab.training.datamodule import MotionDataModule
-from motionlab.training.jobs import job_name
 from motionlab.training.module import MotionForecaster
+from motionlab.training.precision import hardware
+from motionlab.training.precision import resolve as resolve_precision
 from motionlab.training.progress import StepProgressBar
-from motionlab.training.provenance import git_commit, provenance
+from motionlab.training.provenance import describe_device, git_commit, provenance
 from motionlab.training.quiet import quiet_lightning
-
-
-def build(cfg: DictConfig) -> tuple[MotionDataModule, MotionForecaster]:
-    """The data module and the LightningModule that ``cfg`` describes."""
-    datamodule: MotionDataModule = instantiate(
-        cfg.data,
-        eval_horizon_ms=int(cfg.eval_horizon_ms),
-        batch_size=int(cfg.batch_size),
-        seed=int(cfg.seed),
-        num_workers=int(cfg.num_workers),
-        _convert_="all",
-    )
-    data = datamodule.load()
-    module = MotionForecaster(
-        model=OmegaConf.to_container(cfg.model, resolve=True),
-        data_width=data.width,
-        normalization=data.normalization.state_dict(),
-        actions=list(data.actions),
-        one_hot=data.one_hot,
-        optim=OmegaConf.to_container(cfg.optim, resolve=True),
-        row=row_of(cfg),
-    )
-    datamodule.serve_space(module.space)
-    return datamodule, module
+from motionlab.training.segments import RunSegments
 
 
 def train(cfg: DictConfig) -> dict[str, Any]:
@@ -82,17 +62,29 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     started, code = datetime.now(timezone.utc), git_commit()
     run_dir = Path(str(cfg.paths.run_dir))
     L.seed_everything(int(cfg.seed), workers=True, verbose=False)
-    datamodule, module = build(cfg)
+    datamodule, module = build(cfg, row_of(cfg))
     if not is_trainable(module.model):
         made = provenance("cpu", None, started, code)
         return _final_results(module, datamodule, cfg, made, step=0, checkpoint=None)
+    machine = hardware(str(cfg.trainer.accelerator))
+    precision, reason = resolve_precision(str(cfg.trainer.precision), machine)
+    print(reason, flush=True)
     callbacks = [instantiate(c) for c in cfg.callbacks.values()]
     if cfg.trainer.get("enable_progress_bar", True):  # Lightning refuses a bar otherwise
         callbacks.append(StepProgressBar())
+    session = {
+        "started": started.isoformat(timespec="seconds"),
+        "precision": precision,
+        **machine.as_provenance(),
+        "commit": code["commit"],
+        "dirty": code["dirty"],
+    }
+    segments = RunSegments(session, describe_device)
     trainer: L.Trainer = instantiate(
         cfg.trainer,
+        precision=precision,
         logger=instantiate(cfg.logger),
-        callbacks=callbacks,
+        callbacks=[*callbacks, segments],
         plugins=[AtomicCheckpointIO()],
     )
     interrupted = run_dir / "checkpoints" / "last.ckpt"
@@ -109,6 +101,8 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         started,
         code,
         began_with=first.overrides if first else None,
+        machine={**machine.as_provenance(), "precision_reason": reason},
+        segments=segments.segments(trainer.global_step),
         resumed_from=ckpt_path,
     )
     return _final_results(
@@ -141,9 +135,9 @@ def _final_results(
 
 
 def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
-    """Where ``record=DIR`` keeps this job's results: ``DIR/<job name>``, the name a table
-    sweep gives the job's folder (``residual_sa/walking/seed0``), or for a single run the
-    name the table sweep would give it."""
+    """Where ``record=DIR`` keeps this job's results: ``DIR/<job name>``, the name a sweep
+    gives the job's folder, or for a single run the name the campaign gives the same job
+    (``residual_sup_ma/10k_bf16/seed1``; a baseline: its row)."""
     if not cfg.get("record"):
         return None
     from hydra.core.hydra_config import HydraConfig
@@ -157,11 +151,14 @@ def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
     else:
         trained_on = results.get("trained_on", "all")
         experiment = first.experiment if first else hydra_cfg.runtime.choices.get("experiment")
-        name = job_name(
+        step = int(results.get("step") or 0)
+        name = Job(
             experiment or "run",
             trained_on if isinstance(trained_on, str) and trained_on != "all" else None,
-            int(cfg.seed) if results.get("step") else None,  # baselines have no seed
-        )
+            int(cfg.seed) if step else None,  # baselines have no seed
+            step,
+            results["provenance"].get("precision"),
+        ).name
     return Path(to_absolute_path(str(cfg.record))) / name
 
 

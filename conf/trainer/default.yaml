@@ -9,6 +9,6 @@ accelerator: auto            # cpu here; gpu when there is one (trainer.accelera
 devices: 1
 strategy: auto               # ddp for one run over several GPUs (not inside a multirun)
 use_distributed_sampler: false  # DDP: the training stream shards itself; every process scores every test window
-precision: 32-true           # bf16-mixed for mixed precision
+precision: 32-true           # bf16-mixed for mixed precision; auto: bf16-mixed where bf16 is native (motionlab.training.precision)
 log_every_n_steps: 50
 enable_progress_bar: true

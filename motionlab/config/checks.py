@@ -18,7 +18,7 @@ from motionlab.data.protocols import PROTOCOLS
 from motionlab.data.windows import MAX_FUTURE_FRAMES
 from motionlab.errors import ConfigError
 
-PRECISIONS = ("32-true", "32", "bf16-mixed", "bf16-true", "16-mixed", "16-true", "64-true")
+PRECISIONS = ("auto", "32-true", "32", "bf16-mixed", "bf16-true", "16-mixed", "16-true", "64-true")
 
 Rule = tuple[str, Callable[[Any], bool], str]
 

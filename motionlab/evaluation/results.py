@@ -4,9 +4,11 @@
 from __future__ import annotations
 
 import csv
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from motionlab.evaluation.portable import portable
 from motionlab.evaluation.protocol import METRIC_REGISTRY
 from motionlab.evaluation.schema import ProtocolScores, Results
 
@@ -97,9 +99,23 @@ def as_results(results: Results | dict[str, Any]) -> Results:
     return results if isinstance(results, Results) else Results.from_dict(results)
 
 
+def without_machine_paths(results: Results) -> Results:
+    """``results`` with no absolute path of this machine in the fields that hold strings
+    (:mod:`motionlab.evaluation.portable`): the data source, provenance, configuration."""
+    run_root = ((results.config or {}).get("paths") or {}).get("run_root")
+    return replace(
+        results,
+        source=portable(results.source, run_root),
+        provenance=portable(results.provenance, run_root),
+        config=portable(results.config, run_root),
+        extra=portable(results.extra, run_root),
+    )
+
+
 def write_results(results: Results | dict[str, Any], folder: str | Path) -> list[Path]:
-    """Write ``results.json`` and ``results.csv`` (per metric: each action, then the average)."""
-    results = as_results(results)
+    """Write ``results.json`` and ``results.csv`` (per metric: each action, then the
+    average), naming no absolute path of this machine."""
+    results = without_machine_paths(as_results(results))
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     json_file = results.write(folder / "results.json")

@@ -6,6 +6,7 @@ the commit and the exact overrides that produced it, and rerun.
 
 from __future__ import annotations
 
+import functools
 import platform
 import subprocess
 import sys
@@ -15,11 +16,18 @@ from typing import Any
 
 import torch
 
+from motionlab.training.precision import cpu_model
+from motionlab.training.segments import total_wall_s
+
 REPO = Path(__file__).resolve().parents[2]
 
 
+@functools.cache
 def git_commit(folder: Path = REPO) -> dict[str, Any]:
-    """The checkout's commit and whether tracked files differ from it (None outside git)."""
+    """The checkout's commit and whether tracked files differ from it (None outside git),
+    as first read in this process: the code a process runs is the code it imported, so a
+    campaign that trains one job after another names that commit for each, even when the
+    checkout moves on meanwhile."""
 
     def git(*args: str) -> str | None:
         try:
@@ -63,11 +71,12 @@ def sweep_job() -> dict[str, str]:
 
 
 def describe_device(device: torch.device | str) -> str:
-    """A device in words: the GPU's name, or the CPU's architecture and thread count."""
+    """A device in words: the GPU's name, or the CPU's model, architecture and thread
+    count (what a step's speed depends on)."""
     device = torch.device(device)
     if device.type == "cuda":
         return f"cuda: {torch.cuda.get_device_name(device)}"
-    return f"cpu: {platform.machine()}, {torch.get_num_threads()} threads"
+    return f"cpu: {cpu_model()} ({platform.machine()}), {torch.get_num_threads()} threads"
 
 
 def provenance(
@@ -76,6 +85,8 @@ def provenance(
     started: datetime,
     code: dict[str, Any],
     began_with: list[str] | None = None,
+    machine: dict[str, Any] | None = None,
+    segments: list[dict[str, Any]] | None = None,
     **extra: Any,
 ) -> dict[str, Any]:
     """Everything needed to say how a results file was made, and to make it again.
@@ -83,10 +94,15 @@ def provenance(
     ``code`` is :func:`git_commit` read when the job started: the checkout may move on
     while a long run holds the code it imported. ``began_with``: for a resumed run, the
     overrides of the command that began it (``started_as``), since this command's name
-    only the run folder.
+    only the run folder. ``machine``: the CPU (or GPU) model and its native bf16 support
+    (:meth:`motionlab.training.precision.Hardware.as_provenance`). ``segments``: every
+    session of the run (:mod:`motionlab.training.segments`); ``wall_s`` is then their sum.
     """
     finished = datetime.now(timezone.utc)
     began = {} if began_with is None else {"started_as": _command(began_with)}
+    wall_s = round((finished - started).total_seconds(), 1)
+    if segments:
+        wall_s = total_wall_s(segments)
     return {
         **code,
         "command": _command(hydra_overrides()),
@@ -94,10 +110,12 @@ def provenance(
         **sweep_job(),
         "device": describe_device(device),
         "precision": precision,
+        **(machine or {}),
         "torch": torch.__version__,
         "python": platform.python_version(),
         "started": started.isoformat(timespec="seconds"),
-        "wall_s": round((finished - started).total_seconds(), 1),
+        "wall_s": wall_s,
+        **({"segments": segments} if segments else {}),
         **began,
         **extra,
     }

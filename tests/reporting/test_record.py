@@ -4,6 +4,8 @@
 from __future__ import annotations
 
 import json
+import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -12,10 +14,6 @@ from motionlab.reporting.paper import write_report
 
 REPO = Path(__file__).resolve().parents[2]
 RECORD = REPO / "results"
-#: The paper row the record keeps in fp32, scored under every protocol (results/notes.md).
-FP32_ROW = "Residual unsup. (MA)"
-
-
 def recorded() -> list[Path]:
     return sorted(RECORD.rglob("results.json")) if RECORD.is_dir() else []
 
@@ -29,16 +27,69 @@ def test_every_recorded_run_says_how_it_was_made() -> None:
         trained = made["command"].startswith("python -m motionlab.train")
         # weights trained elsewhere are scored by the evaluating command
         assert trained or made["command"].startswith("python -m motionlab.evaluate"), file
-        for key in ("device", "wall_s", "overrides", "started"):
+        for key in ("device", "overrides", "started"):
             assert made[key] not in (None, ""), (file, key)
-        if results.get("step") and results["model"] == "siMLPe":  # its own recipe, in full
-            assert results["step"] == 40_000 and results["seed"] == 0, file
-        elif results.get("step"):  # the paper's trained rows: the record's budget, in
-            # bf16-mixed but the one rerun in fp32 for 3D (equal: benchmarks/README.md)
-            assert results["step"] == 10_000, file
-            fp32 = results["row"] == FP32_ROW
-            assert made["precision"] == ("32-true" if fp32 else "bf16-mixed"), file
-            assert results["seed"] == 0, file
+        segments = made.get("segments") or []
+        unrecorded = any(s.get("recorded") is False for s in segments)
+        assert unrecorded or made.get("wall_s"), (file, "wall_s")
+        if segments:  # one after the other, from step 0 to the step scored
+            assert segments[0]["steps_from"] == 0, file
+            assert segments[-1]["steps_to"] == results["step"], file
+            for before, after in zip(segments, segments[1:]):
+                assert after["steps_from"] == before["steps_to"], file
+
+
+@pytest.mark.skipif(not recorded(), reason="no committed record in results/")
+def test_a_trained_runs_folder_names_its_steps_precision_and_seed() -> None:
+    """``<row>[/<action>]/<K>k_<precision>/seed<N>``, as its content says: a run in another
+    precision or budget is its own entry, never a replacement."""
+    for file in recorded():
+        results = json.loads(file.read_text())
+        if not results.get("step"):
+            continue
+        budget, seed = file.parent.parent.name, file.parent.name
+        precision = {"bf16-mixed": "bf16", "32-true": "fp32"}[results["provenance"]["precision"]]
+        assert budget == f"{results['step'] // 1000}k_{precision}", file
+        assert seed == f"seed{results['seed']}", file
+
+
+@pytest.mark.skipif(not recorded(), reason="no committed record in results/")
+def test_no_committed_results_file_names_a_path_of_the_machine_that_made_it() -> None:
+    # a "/" that starts a token, then a folder name: /root/..., /work/..., /data/...
+    absolute = re.compile(r"(?:^|(?<=[\s'\"=\[,(]))/\w[^\s'\",]*/")
+    for file in sorted(RECORD.rglob("results.*")):
+        found = absolute.findall(file.read_text())
+        assert not found, (file, found[:3])
+
+
+def _in_history(commit: str) -> bool | None:
+    """Whether the checkout's history holds ``commit`` (None: no git history to ask)."""
+    try:
+        done = subprocess.run(
+            ["git", "-C", str(REPO), "cat-file", "-e", f"{commit}^{{commit}}"],
+            capture_output=True,
+            timeout=10,
+        )
+        shallow = subprocess.run(
+            ["git", "-C", str(REPO), "rev-parse", "--is-shallow-repository"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    if shallow.returncode != 0 or shallow.stdout.strip() != "false":
+        return None
+    return done.returncode == 0
+
+
+@pytest.mark.skipif(not recorded(), reason="no committed record in results/")
+def test_every_recorded_commit_is_in_the_history() -> None:
+    commits = {json.loads(f.read_text())["provenance"]["commit"] for f in recorded()}
+    answers = {c: _in_history(c) for c in commits}
+    if any(a is None for a in answers.values()):
+        pytest.skip("no full git history in this checkout")
+    assert all(answers.values()), sorted(c for c, a in answers.items() if not a)
 
 
 PRIOR_WALKING = REPO / "benchmarks" / "prior_walking"
