@@ -51,7 +51,8 @@ class CampaignSweeperConf:
     dry_run: bool = False
     #: run at most this many jobs, then stop; null: all
     limit: int | None = None
-    #: training steps timed for a job that has never run on this machine
+    #: training steps timed for a job that has never run on this machine (0: none; such
+    #: jobs then go after those of known speed, fewest steps first)
     measure_steps: int = 5
 
 
@@ -78,6 +79,8 @@ class CampaignSweeper(Sweeper):
         self.hydra_context: HydraContext | None = None
         self.config: DictConfig | None = None
         self.launcher: Launcher | None = None
+        #: speeds learnt or measured, kept while this process plans (measured once)
+        self.speeds = campaign.Speeds(describe_device("cpu"))
 
     def setup(
         self, *, hydra_context: HydraContext, task_function: TaskFunction, config: DictConfig
@@ -118,7 +121,7 @@ class CampaignSweeper(Sweeper):
     def states(self, jobs: list[campaign.Job], arguments: list[str]) -> list[campaign.JobState]:
         """Each job's state and, for those left, its seconds per step on this machine."""
         states = campaign.job_states(jobs, self.record, self.run_root)
-        speeds = campaign.Speeds(describe_device("cpu"))
+        speeds = self.speeds
         for state in states:
             last = self.run_root / state.job.name / "checkpoints" / "last.ckpt"
             if state.state in ("partial", "running") and last.is_file():
@@ -134,7 +137,9 @@ class CampaignSweeper(Sweeper):
                 continue
             if state.job.seed is None:
                 state.seconds_per_step, state.speed_source = 0.0, "nothing to train"
-            elif (state.job.row, str(state.job.precision)) not in speeds.known:
+            elif self.measure_steps > 0 and (state.job.row, str(state.job.precision)) not in (
+                speeds.known
+            ):
                 self._measure(state, arguments, speeds)
         speeds.apply(states)
         return states
