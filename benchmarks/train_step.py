@@ -29,6 +29,7 @@ import torch
 from torch import nn
 
 from motionlab.models import Seq2SeqGRU
+from motionlab.training.precision import hardware, resolve
 
 SOURCE, TARGET = 50, 10
 
@@ -266,6 +267,11 @@ def main() -> None:
         f"device: {device}, threads: {torch.get_num_threads()}, batch {args.batch}, "
         f"{hidden} units, {SOURCE - 1}+{TARGET} steps, {flops / 1e9:.1f} GFLOP/step"
     )
+    machine = hardware("gpu" if device.startswith("cuda") else "cpu")
+    print(resolve("auto", machine)[1])  # what trainer.precision=auto picks here, and why
+    by_dtype = {dtype: seconds for name, seconds, dtype in rows if "Seq2SeqGRU, " in name}
+    if torch.float32 in by_dtype and bf16 in by_dtype:
+        print(f"bf16 / fp32 step time (Seq2SeqGRU): {by_dtype[bf16] / by_dtype[torch.float32]:.2f}")
     for dtype, (big, small) in peaks.items():
         print(
             f"matmul peak {str(dtype).replace('torch.', '')}: {big:.0f} GFLOP/s (2048 rows), "

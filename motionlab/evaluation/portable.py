@@ -6,7 +6,8 @@ resumed from, ``hydra.run.dir=`` in the command) says nothing useful elsewhere a
 every reader how one machine was laid out. Every string of a results file is therefore
 rewritten as it is written: a path inside the project (or beside it, as ``../shared``)
 becomes relative to the project; one inside the campaign's run root becomes
-``<runs>/...``; any other keeps only its file name, as ``<elsewhere>/name``.
+``<runs>/...``, one inside the run's own folder ``<run>/...``; any other keeps only its
+file name, as ``<elsewhere>/name``.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ from typing import Any
 PROJECT = Path(__file__).resolve().parents[2]
 #: What a path inside the run root is written as.
 RUNS = "<runs>"
+#: What a path inside the run's own folder (outside the run root) is written as.
+RUN = "<run>"
 ELSEWHERE = "<elsewhere>"
 
 #: An absolute POSIX path inside a string: a "/" that starts a token (after a space, a
@@ -27,11 +30,13 @@ ELSEWHERE = "<elsewhere>"
 ABSOLUTE = re.compile(r"(?:^|(?<=[\s'\"=\[,(]))/[^\s'\",\]\[()]+")
 
 
-def portable(value: Any, run_root: str | Path | None = None) -> Any:
+def portable(
+    value: Any, run_root: str | Path | None = None, run_dir: str | Path | None = None
+) -> Any:
     """``value`` (a results file's content: dicts, lists, strings) with every absolute
-    path rewritten as the module says."""
-    anchors = _anchors(run_root)
-    return _walk(value, anchors)
+    path rewritten as the module says; ``run_dir``: the run's own folder, whose paths
+    outside the run root become ``<run>/...`` (its checkpoints, its logs)."""
+    return _walk(value, _anchors(run_root, run_dir))
 
 
 def absolute_paths(value: Any) -> list[str]:
@@ -53,13 +58,17 @@ def absolute_paths(value: Any) -> list[str]:
     return found
 
 
-def _anchors(run_root: str | Path | None) -> list[tuple[Path, str | None]]:
+def _anchors(
+    run_root: str | Path | None, run_dir: str | Path | None
+) -> list[tuple[Path, str | None]]:
     """(folder, what it becomes) from the most to the least specific: the run root first,
-    since it may lie inside the project."""
+    since it may lie inside the project, then the run's folder."""
     anchors: list[tuple[Path, str | None]] = []
     for root in (run_root, os.environ.get("MOTIONLAB_RUNS")):
         if root:
             anchors.append((Path(root).expanduser().resolve(), RUNS))
+    if run_dir:
+        anchors.append((Path(run_dir).expanduser().resolve(), RUN))
     anchors.append((PROJECT, None))  # None: relative to the project
     anchors.append((PROJECT.parent, None))
     return anchors

@@ -102,13 +102,14 @@ def as_results(results: Results | dict[str, Any]) -> Results:
 def without_machine_paths(results: Results) -> Results:
     """``results`` with no absolute path of this machine in the fields that hold strings
     (:mod:`motionlab.evaluation.portable`): the data source, provenance, configuration."""
-    run_root = ((results.config or {}).get("paths") or {}).get("run_root")
+    paths = (results.config or {}).get("paths") or {}
+    where = {"run_root": paths.get("run_root"), "run_dir": paths.get("run_dir")}
     return replace(
         results,
-        source=portable(results.source, run_root),
-        provenance=portable(results.provenance, run_root),
-        config=portable(results.config, run_root),
-        extra=portable(results.extra, run_root),
+        source=portable(results.source, **where),
+        provenance=portable(results.provenance, **where),
+        config=portable(results.config, **where),
+        extra=portable(results.extra, **where),
     )
 
 

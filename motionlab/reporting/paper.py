@@ -22,9 +22,11 @@ from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results, ResultsError, read_results
 from motionlab.reference import PAPER_MS, published, table_layout
 from motionlab.reporting.curves import curves_section, late_swing, row_curves
+from motionlab.reporting.entries import labelled
 from motionlab.reporting.figures import plot_error_curves, plot_training_curves
 from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.protocols import plot_protocol_averages, protocol_sections
+from motionlab.reporting.summary import precision_section, summary_section
 
 log = logging.getLogger(__name__)
 
@@ -134,8 +136,8 @@ def _fmt(cell: Cell | None, ms: int) -> str:
 
 def build_report(runs: list[Results]) -> tuple[str, list[list[str]]]:
     """The markdown report and the CSV rows (long format)."""
-    cells = gather(runs)
-    return _tables(cells, len(runs))
+    runs, base = labelled(runs)
+    return _tables(gather(runs), len(runs), base)
 
 
 #: Differences from a published cell larger than this are listed with their likely causes.
@@ -227,18 +229,60 @@ def differences_section(runs: list[Results], csv_rows: list[list[str]]) -> list[
     paper's own zero-velocity cell off the same way, the paper's value crossed during
     training; then Table 2's cells split by the zero-velocity test."""
     far: dict[tuple[str, str, str], list[tuple[str, float, float]]] = defaultdict(list)
-    for table, row, action, ms, *_, paper, diff in csv_rows[1:]:
+    spreads: dict[tuple[str, str, str, str], float] = {}
+    for table, row, action, ms, _, std, _, paper, diff in csv_rows[1:]:
         if diff and abs(float(diff)) > NOTABLE:
             far[(table, row, action)].append((ms, float(diff), float(paper)))
+            if std:
+                spreads[(table, row, action, ms)] = float(std)
     lines = [f"## Cells more than {NOTABLE} from the paper", ""]
     if not far:
         return [*lines, "None.", ""]
     evidence = Evidence.of(runs, csv_rows)
     for (table, row, action), cells in far.items():
         reason = "; ".join(evidence.causes(table, row, action, cells)) or "no cause the runs show"
-        shown = ", ".join(f"{ms} ms {diff:+.2f}" for ms, diff, _ in cells)
+        shown = ", ".join(
+            f"{ms} ms {diff:+.2f}" + _against_spread(diff, spreads.get((table, row, action, ms)))
+            for ms, diff, _ in cells
+        )
         lines.append(f"- {table}, {row}, {action}: {shown} ({reason})")
     return [*lines, "", *_zero_velocity_agreement(csv_rows, evidence.zero_velocity_off)]
+
+
+def budget_section(csv_rows: list[list[str]], base: dict[str, str]) -> list[str]:
+    """For each row trained both at the record's 10,000 steps and at the paper's 100,000:
+    which of its cells moved towards the paper's with the longer budget and which did not,
+    the test of "the budget" as the cause of a far cell."""
+    diffs = {(t, row, a, ms): float(d) for t, row, a, ms, *_, d in csv_rows[1:] if d}
+    lines = []
+    for entry, row in sorted(base.items()):
+        if entry == row or "[100k steps" not in entry:
+            continue
+        towards, away = [], []
+        for (table, name, action, ms), long in diffs.items():
+            short = diffs.get((table, row, action, ms))
+            if name != entry or short is None or action == "average":
+                continue
+            cell = f"{action} {ms} ms {short:+.2f} -> {long:+.2f}"
+            (towards if abs(long) < abs(short) else away).append(cell)
+        if towards or away:
+            lines += [
+                f"- {row}, 10,000 -> 100,000 steps: {len(towards)} cells moved towards the "
+                f"paper ({', '.join(towards) or 'none'}); {len(away)} did not "
+                f"({', '.join(away) or 'none'}).",
+            ]
+    if not lines:
+        return []
+    return ["## The paper's budget", "", "Ours - paper at each budget.", "", *lines, ""]
+
+
+def _against_spread(difference: float, std: float | None) -> str:
+    """How the difference compares with the seed spread, where several seeds give one."""
+    if std is None:
+        return ""
+    if abs(difference) <= 2 * std:
+        return f" (within 2 seed std {std:.2f})"
+    return f" ({abs(difference) / std:.0f}x the seed std {std:.2f})" if std else ""
 
 
 def _zero_velocity_agreement(
@@ -300,9 +344,12 @@ def _run_cells(results: Results, folder: Path) -> list[str]:
     ]
 
 
-def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[list[str]]]:
-    """Markdown and CSV rows from gathered cells (``runs``: how many results went in)."""
-    paper = published()
+def _tables(
+    cells: dict[tuple[str, str], Cell], runs: int, base: dict[str, str] | None = None
+) -> tuple[str, list[list[str]]]:
+    """Markdown and CSV rows from gathered cells (``runs``: how many results went in;
+    ``base``: an entry's paper row, for an entry named after its steps and precision)."""
+    paper, base = published(), base or {}
     our_rows = sorted({row for row, _ in cells})
     lines = [
         "# motionlab report",
@@ -320,6 +367,10 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
         for action in actions:
             measured = [a for a in actions if a != "average"] if action == "average" else [action]
             extra = [r for r in own if any((r, a) in cells for a in measured)]
+            entries = [
+                entry for row in rows for entry in [row, *(r for r in extra if base.get(r) == row)]
+            ]
+            entries += [r for r in extra if base.get(r) not in rows]
             lines += [f"## {table} — {action}", ""]
             header = [
                 "row",
@@ -328,14 +379,14 @@ def _tables(cells: dict[tuple[str, str], Cell], runs: int) -> tuple[str, list[li
                 *(f"diff {m}" for m in PAPER_MS),
             ]
             shown = []
-            for row in [*rows, *extra]:
+            for row in entries:
                 if action == "average":
                     ours, have = average_cell(cells, row, ACTIONS)
                     label = f"{row} ({len(have)} of {len(ACTIONS)} actions)" if have else row
-                    theirs = published_average(paper, row, have)
+                    theirs = published_average(paper, base.get(row, row), have)
                 else:
                     ours, label = cells.get((row, action)), row
-                    theirs = paper.get((row, action))
+                    theirs = paper.get((base.get(row, row), action))
                 diffs = []
                 for ms in PAPER_MS:
                     mine = ours.mean(ms) if ours is not None else None
@@ -398,11 +449,12 @@ def write_report(
         raise SystemExit(
             f"error: no results.json below {folder}: run an evaluation or a sweep first"
         )
+    runs, base = labelled(runs)
     out = out or folder
     out.mkdir(parents=True, exist_ok=True)
     markdown_path = markdown_path or out / "report.md"
     cells = gather(runs)
-    markdown, csv_rows = _tables(cells, len(runs))
+    markdown, csv_rows = _tables(cells, len(runs), base)
     figure = plot_error_curves(
         curves_by_row(cells),
         FIGURE_ACTIONS,
@@ -428,6 +480,8 @@ def write_report(
 
     extra = [
         *differences_section(runs, csv_rows),
+        *budget_section(csv_rows, base),
+        *precision_section(runs, base),
         *([notes.read_text().rstrip(), ""] if notes.is_file() else []),
         f"![Error vs time, Figure 3's actions]({link(figure)})",
         "",
@@ -436,6 +490,8 @@ def write_report(
         *curves_section(training, link(training_figure) if training_figure else None),
         *runs_section(runs, folder),
     ]
+    head, tables = markdown.split("\n## ", 1)
+    markdown = "\n".join([head.rstrip("\n"), "", *summary_section(runs, base), "## " + tables])
     markdown = markdown.rstrip("\n") + "\n\n" + "\n".join(extra)
     print(markdown)
     markdown_path.write_text(markdown.rstrip("\n") + "\n")

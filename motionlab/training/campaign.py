@@ -265,7 +265,7 @@ def describe(states: list[JobState], where: str) -> str:
         lines.append(f"{cells}  {s.speed_source}")
     lines.append(
         f"time left on this machine, one job at a time: {hours(total)}"
-        + (f" (+ {unknown} jobs of unknown speed)" if unknown else "")
+        + (f" (+ {unknown} job{'s' * (unknown > 1)} of unknown speed)" if unknown else "")
     )
     return "\n".join(lines)
 

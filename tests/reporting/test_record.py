@@ -14,6 +14,8 @@ from motionlab.reporting.paper import write_report
 
 REPO = Path(__file__).resolve().parents[2]
 RECORD = REPO / "results"
+
+
 def recorded() -> list[Path]:
     return sorted(RECORD.rglob("results.json")) if RECORD.is_dir() else []
 
@@ -35,7 +37,7 @@ def test_every_recorded_run_says_how_it_was_made() -> None:
         if segments:  # one after the other, from step 0 to the step scored
             assert segments[0]["steps_from"] == 0, file
             assert segments[-1]["steps_to"] == results["step"], file
-            for before, after in zip(segments, segments[1:]):
+            for before, after in zip(segments, segments[1:], strict=False):
                 assert after["steps_from"] == before["steps_to"], file
 
 
@@ -108,7 +110,14 @@ def test_the_committed_report_is_the_report_of_its_runs(
     # the same layout under tmp_path, so the report's relative figure links come out alike
     made = tmp_path / markdown.relative_to(REPO)
     write_report(folder, out=tmp_path / folder.relative_to(REPO), markdown_path=made)
-    assert made.read_text() == markdown.read_text(), (
-        f"{markdown.relative_to(REPO)} is stale: python -m motionlab.report "
-        f"{folder.relative_to(REPO)} --markdown {markdown.relative_to(REPO)}"
+    command = (
+        f"python -m motionlab.report {folder.relative_to(REPO)} --markdown "
+        f"{markdown.relative_to(REPO)}"
     )
+    assert made.read_text() == markdown.read_text(), f"{markdown.name} is stale: {command}"
+    # the tables' CSVs too, byte for byte: a number edited by hand in one is caught
+    for name in ("report.csv", "protocols.csv"):
+        committed = folder / name
+        if committed.is_file():
+            written = tmp_path / folder.relative_to(REPO) / name
+            assert written.read_bytes() == committed.read_bytes(), f"{name} is stale: {command}"

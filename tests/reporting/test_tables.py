@@ -291,3 +291,40 @@ def test_absent_training_recordings_are_counted_for_the_actions_they_belong_to()
 def test_a_markdown_table_is_a_header_a_rule_and_a_line_per_row() -> None:
     lines = markdown_table(["row", "80 ms"], [["ERD", "0.93"], ["SRNN", "0.81"]])
     assert lines == ["| row | 80 ms |", "|---|---|", "| ERD | 0.93 |", "| SRNN | 0.81 |"]
+
+
+def test_entries_of_other_budgets_and_precisions_stand_apart(tmp_path: Path) -> None:
+    """Seeds of one budget and precision are averaged; a 100k-step run and an fp32 run of
+    the same row are entries of their own beside the same paper cells, never averaged in,
+    and the opening table and the budget section say what moved."""
+    paper = published()[("Residual sup. (MA)", "walking")]
+    made = [
+        ("a", 0, 10_000, "bf16-mixed", 0.30),
+        ("b", 1, 10_000, "bf16-mixed", 0.40),
+        ("c", 0, 10_000, "32-true", 0.90),
+        ("d", 0, 100_000, "bf16-mixed", paper[80] + 0.01),
+    ]
+    for name, seed, steps, precision, value in made:
+        fake_results(tmp_path / name, "Residual sup. (MA)", "all", {"walking": value}, seed=seed)
+        file = tmp_path / name / "results.json"
+        data = json.loads(file.read_text())
+        data.update(step=steps, checkpoint="final", provenance={"precision": precision})
+        file.write_text(json.dumps(data))
+    write_report(tmp_path)
+    report = (tmp_path / "report.md").read_text()
+    walking = report.split("## Table 1 — walking")[1].split("##")[0]
+    lines = {
+        x.split(" | ")[0][2:]: x for x in walking.splitlines() if x.startswith("| Residual sup.")
+    }
+    assert "0.35 ± 0.07" in lines["Residual sup. (MA)"]  # seeds 0 and 1 in bf16 only
+    assert "0.90" in lines["Residual sup. (MA) [10k steps, fp32]"]
+    hundred = lines["Residual sup. (MA) [100k steps, bf16]"]
+    assert f"{paper[80] + 0.01:.2f}" in hundred and f"{paper[80]:.2f}" in hundred
+    glance = report.split("## The record at a glance")[1].split("##")[0]
+    assert "| Residual sup. (MA) (1 action) | 10,000 | bf16 | 0, 1 | 0.35 ± 0.07" in glance
+    budget = report.split("## The paper's budget")[1].split("##")[0]
+    assert f"walking 80 ms {0.35 - paper[80]:+.2f} -> +0.01" in budget
+    assert report.index("## The record at a glance") < report.index("## Table 1 — walking")
+    both = report.split("## One seed in both precisions")[1].split("##")[0]
+    assert "Residual sup. (MA), 10,000 steps, seed 0: fp32 - bf16" in both
+    assert "walking 80 ms +0.600, seed std 0.071" in both  # 0.90 - 0.30; std of 0.30, 0.40

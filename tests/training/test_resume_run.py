@@ -68,8 +68,18 @@ def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, com
         cwd=tmp_path,
     )
     assert same.returncode == 0, same.stderr[-2000:]
-    assert json.loads((run / "results.json").read_text())["step"] == 3
+    results = json.loads((run / "results.json").read_text())
+    assert results["step"] == 3
     assert (run / "results-step2.json").read_bytes() == before
+    # the provenance lists both sessions, the second from the checkpoint's step
+    made = results["provenance"]
+    assert made["resumed_from"].endswith("checkpoints/last.ckpt")
+    first, second = made["segments"]
+    assert (first["steps_from"], first["steps_to"]) == (0, 2)
+    assert (second["steps_from"], second["steps_to"]) == (2, 3)
+    assert first["started"] < second["started"] or first["started"] == second["started"]
+    assert made["wall_s"] == round(first["wall_s"] + second["wall_s"], 1)
+    assert {first["precision"], second["precision"]} == {"32-true"}
 
 
 @pytest.mark.slow
