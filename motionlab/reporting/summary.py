@@ -110,7 +110,7 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
         "(srnn8): walking and the average over the entry's actions at 80 and 400 ms, the "
         "Euler-angle error with the paper's cell (averaged over the same actions) in "
         "brackets, and the field's MPJPE in mm (the paper has none). Several seeds give "
-        "mean ± std; a seed spread is the yardstick for any difference from the paper. A "
+        "mean ± std; the seed spread is the yardstick for a distance to the paper. A "
         "row's runs in another budget or precision are their own entry (named after both), "
         f"never averaged in. {MISSING}: not scored.",
         "",

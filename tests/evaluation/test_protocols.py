@@ -55,7 +55,8 @@ def test_every_protocol_is_scored_and_the_first_is_the_top_level(scored) -> None
 
 
 def test_an_evaluation_is_written_key_for_key_in_its_order(scored, tmp_path: Path) -> None:
-    """results.json holds what evaluate_model returned, every object's keys in its order."""
+    """results.json holds what evaluate_model returned, every object's keys in its order
+    (the data's path as the file writes it: no absolute path of this machine)."""
 
     def keys(value: object) -> list:
         if isinstance(value, dict):
@@ -65,7 +66,9 @@ def test_an_evaluation_is_written_key_for_key_in_its_order(scored, tmp_path: Pat
     results = {**scored[1], "row": None, "trained_on": "all", "step": 0, "checkpoint": None}
     [written, _] = write_results(results, tmp_path)
     read = json.loads(written.read_text())
-    assert read == results and keys(read) == keys(results)
+    release = Path(results["source"])  # a synthetic release below the test's temporary folder
+    assert read["source"] == f"<elsewhere>/{release.name}"
+    assert read == {**results, "source": read["source"]} and keys(read) == keys(results)
 
 
 def test_the_paired_difference_is_the_difference_of_the_means(scored) -> None:

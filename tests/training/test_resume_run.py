@@ -123,13 +123,15 @@ def test_a_resumed_run_is_recorded_and_described_as_the_run_it_continues(
     )
     assert again.returncode == 0, again.stderr[-2000:]
     assert [p.parent.relative_to(record) for p in record.rglob("results.json")] == [
-        Path("residual_sup_ma/seed0")
+        Path("residual_sup_ma/6_fp32/seed0")  # its row, steps, precision and seed
     ]
-    made = json.loads((record / "residual_sup_ma/seed0/results.json").read_text())["provenance"]
+    made = json.loads((record / "residual_sup_ma/6_fp32/seed0/results.json").read_text())[
+        "provenance"
+    ]
     assert made["started_as"] == " ".join(["python -m motionlab.train", *began])  # hydra.* aside
-    assert (
-        made["command"]
-        == f"python -m motionlab.train ckpt_path={run} trainer.max_steps=6 record={record}"
+    # the run's folder and the record named without this machine's paths
+    assert made["command"] == (
+        "python -m motionlab.train ckpt_path=<run> trainer.max_steps=6 record=<elsewhere>/record"
     )
 
 
