@@ -4,6 +4,7 @@ a non-zero exit status, and a resumed run that reaches the uninterrupted run's w
 from __future__ import annotations
 
 import io
+import json
 import os
 import shlex
 import signal
@@ -218,6 +219,13 @@ def test_a_signalled_command_resumes_to_the_uninterrupted_weights(
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     again = checkpoint(run_dir)
     assert again["global_step"] == FINAL
+    # the resumed session began at the signalled step, from that checkpoint
+    made = json.loads((run_dir / "results.json").read_text())["provenance"]
+    assert made["resumed_from"] == "<run>/checkpoints/last.ckpt"
+    assert [(s["steps_from"], s["steps_to"]) for s in made["segments"]] == [
+        (0, step),
+        (step, FINAL),
+    ]
     assert straight.keys() == again["state_dict"].keys()
     for key, value in straight.items():
         assert torch.equal(value, again["state_dict"][key]), key

@@ -191,6 +191,12 @@ def test_resume_after_sigkill_matches_an_uninterrupted_run(tmp_path: Path) -> No
         )
     )
     assert resumed["step"] == 400
+    # the resumed session trained only the steps after the checkpoint's, from its weights
+    made = resumed["provenance"]
+    assert made["resumed_from"] == str(killed_dir / "checkpoints" / "last.ckpt")
+    first, second = made["segments"]
+    assert (first["steps_from"], first["steps_to"]) == (0, stopped["global_step"])
+    assert (second["steps_from"], second["steps_to"]) == (stopped["global_step"], 400)
     straight, again = final_weights(tmp_path / "straight"), final_weights(tmp_path / "resumed")
     for key in straight:
         assert torch.equal(straight[key], again[key]), key
