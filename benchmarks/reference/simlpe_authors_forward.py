@@ -41,11 +41,12 @@ def main(out: str) -> None:
     # a walk of the 22 joints (metres): smooth in time, as a pose sequence is
     observed = torch.cumsum(0.01 * torch.randn(1, 50, 66), dim=1) + torch.randn(1, 1, 66)
     step, window, outputs = config.motion.h36m_target_length_train, observed.clone(), []
+    frames = config.motion.h36m_input_length
     for _ in range(25 // step + 1):  # as regress_pred: DCT, model, inverse DCT, + last frame
         with torch.no_grad():
-            coefficients = torch.matmul(authors.dct_m[:, :, : config.motion.h36m_input_length], window)
+            coefficients = torch.matmul(authors.dct_m[:, :, :frames], window)
             output = model(coefficients)
-            output = torch.matmul(authors.idct_m[:, : config.motion.h36m_input_length, :], output)
+            output = torch.matmul(authors.idct_m[:, :frames, :], output)
             output = output[:, :step, :] + window[:, -1:, :].repeat(1, step, 1)
         outputs.append(output)
         window = torch.cat([window[:, step:], output], axis=1)
