@@ -9,8 +9,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import compose_config
+from field_kinematics import field_positions
 
 from motionlab.evaluate import evaluate
 
@@ -86,6 +88,28 @@ def test_cli_missing_data_is_one_clear_line(tmp_path: Path) -> None:
     assert "Traceback" not in done.stderr
 
 
+MOVING = [2, 3, 4, 5, 7, 8, 9, 10, 12, 13, 14, 15, 17, 18, 19, 21, 22, 25, 26, 27, 29, 30]
+
+
+def zero_velocity_mm_by_hand(dataset: Path, action: str, ms: int) -> float:
+    """Zero-velocity's 3D error without the project's code: subject 5's two recordings
+    read as text and kept at 25 fps, the official 8 starts (a fresh RandomState(1234567890),
+    subactions alternating, ``randint(16, T - 150)``), the last observed pose held, the
+    mean distance of the 22 moving joints through the tests' transcription of later work's
+    kinematics (global translation and rotation unused)."""
+    tracks = []
+    for subaction in (1, 2):
+        raw = np.loadtxt(dataset / "S5" / f"{action}_{subaction}.txt", delimiter=",")[::2]
+        tracks.append(field_positions(raw))
+    rng, frame, errors = np.random.RandomState(1234567890), ms // 40 - 1, []
+    for k in range(8):
+        track = tracks[k % 2]
+        start = rng.randint(16, len(track) - 150)
+        held, truth = track[start + 49, MOVING], track[start + 50 + frame, MOVING]
+        errors.append(np.linalg.norm(held - truth, axis=-1).mean())
+    return float(np.mean(errors))
+
+
 def test_results_carry_the_3d_error_beside_the_euler_error(
     synthetic_folder: Path, tmp_path: Path
 ) -> None:
@@ -97,7 +121,10 @@ def test_results_carry_the_3d_error_beside_the_euler_error(
     cfg = compose_config("evaluate", *overrides)
     results = evaluate(cfg)
     assert set(results["actions_mm"]) == set(results["actions"])
-    assert results["average_mm"]["80"] > 0 and len(results["per_frame_mm"]["walking"]) == 25
+    assert len(results["per_frame_mm"]["walking"]) == 25
+    for ms in (80, 400, 1000):  # the protocol's number, and the same computed by hand
+        expected = zero_velocity_mm_by_hand(synthetic_folder, "walking", ms)
+        assert results["actions_mm"]["walking"][str(ms)] == pytest.approx(expected, abs=1e-3)
     assert "22 moving joints" in results["protocol"]["metric_mm"]
 
 
