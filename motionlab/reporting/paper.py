@@ -282,7 +282,9 @@ def _against_spread(difference: float, std: float | None) -> str:
         return ""
     if abs(difference) <= 2 * std:
         return f" (within 2 seed std {std:.2f})"
-    return f" ({abs(difference) / std:.0f}x the seed std {std:.2f})" if std else ""
+    if std < 0.005:  # two seeds that agree to the printed digits: no ratio worth printing
+        return " (seed std below 0.01)"
+    return f" ({abs(difference) / std:.0f}x the seed std {std:.2f})"
 
 
 def _zero_velocity_agreement(

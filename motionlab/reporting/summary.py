@@ -171,13 +171,18 @@ def precision_section(runs: list[Results], base: dict[str, str]) -> list[str]:
                     across = [v[key] for v in wider.values() if key in v]
                     std = statistics.stdev(across) if len(across) > 1 else None
                     spread_text = f", seed std {std:.3f}" if std is not None else ""
-                    cells.append(f"{key[0]} {key[1]} ms {difference:+.3f}{spread_text}")
+                    shown = f"{round(difference, 3) or 0.0:+.3f}"  # never -0.000
+                    cells.append(f"{key[0]} {key[1]} ms {shown}{spread_text}")
                 many = len(wider)
+                spread = (
+                    f"seed std over the {many} {'bf16' if wider is va else 'fp32'} seeds"
+                    if many > 1
+                    else "no seed spread yet: one seed in each precision"
+                )
                 lines.append(
                     f"- {row}, {first.step:,} steps, seed {seed}: fp32 - bf16 "
                     + "; ".join(cells)
-                    + f" (seed std over the {many} seeds of "
-                    + f"{'bf16' if wider is va else 'fp32'})."
+                    + f" ({spread})."
                 )
     if not lines:
         return []
