@@ -36,7 +36,16 @@ def test_a_3d_model_trains_loads_its_weights_and_is_reported(tmp_path: Path, cli
     assert results.step == 3 and results.first.actions is None  # no Euler angles
     assert "Euler-angle error (srnn8): — (a model in 3D positions" in trained.stdout
     assert set(results.protocols) == {"srnn8", "random256"}
-    assert results.protocols["random256"].average_mpjpe["1000"] > 0
+    # the average is the mean over the actions, by hand; each action's, the mean of its
+    # 256 windows' own errors
+    random256 = results.protocols["random256"]
+    by_hand = sum(v["1000"] for v in random256.actions_mpjpe.values()) / 2
+    assert random256.average_mpjpe["1000"] == pytest.approx(by_hand, rel=1e-9)
+    for action, windows in random256.window_errors("mpjpe").items():
+        assert len(windows) == 256
+        assert random256.actions_mpjpe[action]["1000"] == pytest.approx(
+            windows[:, -1].mean(), abs=0.01
+        )
 
     # the run's weights, as a plain state dict, scored by the evaluating command
     state = torch.load(run / "checkpoints" / "last.ckpt", weights_only=False)["state_dict"]
