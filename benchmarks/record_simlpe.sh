@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # siMLPe's full recipe (experiment=simlpe: 40,000 iterations at batch 256, seed 0) into the
-# record, results/simlpe/seed0: hours on a CPU. Run it again after any stop: it resumes
+# record, results/simlpe/40k_fp32/seed0: hours on a CPU (the campaign, +table=campaign, runs
+# its seeds 0-2 in the machine's precision). Run it again after any stop: it resumes
 # from the run folder's last checkpoint when there is one and starts the run when not.
 #   SIMLPE_RUN=/somewhere/outside/the/tree bash benchmarks/record_simlpe.sh
 set -euo pipefail
