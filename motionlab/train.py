@@ -72,14 +72,14 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     callbacks = [instantiate(c) for c in cfg.callbacks.values()]
     if cfg.trainer.get("enable_progress_bar", True):  # Lightning refuses a bar otherwise
         callbacks.append(StepProgressBar())
-    session = {
+    segment = {
         "started": started.isoformat(timespec="seconds"),
         "precision": precision,
         **machine.as_provenance(),
         "commit": code["commit"],
         "dirty": code["dirty"],
     }
-    segments = RunSegments(session, describe_device)
+    segments = RunSegments(segment, describe_device)
     trainer: L.Trainer = instantiate(
         cfg.trainer,
         precision=precision,

@@ -96,7 +96,8 @@ def provenance(
     overrides of the command that began it (``started_as``), since this command's name
     only the run folder. ``machine``: the CPU (or GPU) model and its native bf16 support
     (:meth:`motionlab.training.precision.Hardware.as_provenance`). ``segments``: every
-    session of the run (:mod:`motionlab.training.segments`); ``wall_s`` is then their sum.
+    start or resume of the run (:mod:`motionlab.training.segments`); ``wall_s`` is then
+    their sum.
     """
     finished = datetime.now(timezone.utc)
     began = {} if began_with is None else {"started_as": _command(began_with)}

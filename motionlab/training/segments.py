@@ -1,11 +1,11 @@
-"""A run's sessions: every start or resume of a run is one segment of its provenance.
+"""A run's segments: every start or resume of a run trains one segment of its steps.
 
 A long run is often stopped and resumed, on another day or machine, in another precision
-or with newer code. The results file of such a run is written by its last session, so
-without a record of the earlier ones it would name only the last (its wall time, its
-device). Each checkpoint therefore carries the segments so far: when the session that
-wrote it started, the steps it trained (from, to), its wall seconds, device, precision
-and commit. A resume reads them back and adds its own; the final results list them all.
+or with newer code. Its results file is written by the process that trains the last
+segment, so without a record of the earlier ones it would name only that process's wall
+time and device. Each checkpoint therefore carries the segments so far: when each began,
+the steps it trained (from, to), its wall seconds, device, precision and commit. A resume
+reads them back and appends its own; the final results list them all.
 """
 
 from __future__ import annotations
@@ -16,17 +16,17 @@ from typing import Any
 
 import lightning as L
 
-#: The checkpoint key that holds the segments before the current session.
+#: The checkpoint key that holds the segments trained before the current one.
 KEY = "motionlab_segments"
 
 
 class RunSegments(L.Callback):
-    """Keeps ``session`` (the facts of this session: started, precision, commit; the
-    device in words, by ``describe``, once training starts on it) and the segments read
-    from the checkpoint the fit resumed from."""
+    """Keeps ``current`` (the facts of the segment this process trains: started,
+    precision, commit; the device in words, by ``describe``, once training starts on it)
+    and the earlier segments read from the checkpoint the fit resumed from."""
 
-    def __init__(self, session: dict[str, Any], describe: Callable[[Any], str] = str) -> None:
-        self.session = dict(session)
+    def __init__(self, current: dict[str, Any], describe: Callable[[Any], str] = str) -> None:
+        self.current = dict(current)
         self.describe = describe
         self.earlier: list[dict[str, Any]] = []
         self.first_step = 0
@@ -34,7 +34,7 @@ class RunSegments(L.Callback):
 
     def on_train_start(self, trainer: L.Trainer, pl_module: L.LightningModule) -> None:
         self.first_step = int(trainer.global_step)  # after any checkpoint was restored
-        self.session["device"] = self.describe(pl_module.device)
+        self.current["device"] = self.describe(pl_module.device)
 
     def on_save_checkpoint(
         self, trainer: L.Trainer, pl_module: L.LightningModule, checkpoint: dict[str, Any]
@@ -50,9 +50,9 @@ class RunSegments(L.Callback):
             self.earlier = [{"steps_from": 0, "steps_to": step, "recorded": False}]
 
     def segments(self, step: int) -> list[dict[str, Any]]:
-        """The earlier segments, then this session's up to ``step``."""
+        """The earlier segments, then the current one up to ``step``."""
         current = {
-            **self.session,
+            **self.current,
             "steps_from": self.first_step,
             "steps_to": step,
             "wall_s": round(time.monotonic() - self._clock, 1),

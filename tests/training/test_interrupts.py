@@ -219,7 +219,7 @@ def test_a_signalled_command_resumes_to_the_uninterrupted_weights(
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     again = checkpoint(run_dir)
     assert again["global_step"] == FINAL
-    # the resumed session began at the signalled step, from that checkpoint
+    # the resumed run's second segment began at the signalled step, from that checkpoint
     made = json.loads((run_dir / "results.json").read_text())["provenance"]
     assert made["resumed_from"] == "<run>/checkpoints/last.ckpt"
     assert [(s["steps_from"], s["steps_to"]) for s in made["segments"]] == [

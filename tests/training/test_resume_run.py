@@ -71,7 +71,7 @@ def test_an_override_that_changes_what_is_trained_is_refused(tmp_path: Path, com
     results = json.loads((run / "results.json").read_text())
     assert results["step"] == 3
     assert (run / "results-step2.json").read_bytes() == before
-    # the provenance lists both sessions, the second from the checkpoint's step
+    # the provenance lists both segments, the second from the checkpoint's step
     made = results["provenance"]
     assert made["resumed_from"].endswith("checkpoints/last.ckpt")
     first, second = made["segments"]

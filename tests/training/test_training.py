@@ -191,7 +191,7 @@ def test_resume_after_sigkill_matches_an_uninterrupted_run(tmp_path: Path) -> No
         )
     )
     assert resumed["step"] == 400
-    # the resumed session trained only the steps after the checkpoint's, from its weights
+    # the resumed segment trained only the steps after the checkpoint's, from its weights
     made = resumed["provenance"]
     assert made["resumed_from"] == str(killed_dir / "checkpoints" / "last.ckpt")
     first, second = made["segments"]
