@@ -123,10 +123,9 @@ class CampaignSweeper(Sweeper):
         states = campaign.job_states(jobs, self.record, self.run_root)
         speeds = self.speeds
         for state in states:
-            last = self.run_root / state.job.name / "checkpoints" / "last.ckpt"
-            if state.state in ("partial", "running") and last.is_file():
-                _, segments = campaign.checkpoint_step(last)
-                speeds.learn(state.job.row, str(state.job.precision), segments, "its own segments")
+            if state.segments:  # a partial or running job's own checkpoint
+                speed = (state.job.row, str(state.job.precision), state.segments)
+                speeds.learn(*speed, "its own segments")
         for state in states:
             made = self.record / state.job.name / "results.json"
             if state.state == "done" and made.is_file():

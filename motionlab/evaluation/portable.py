@@ -39,25 +39,6 @@ def portable(
     return _walk(value, _anchors(run_root, run_dir))
 
 
-def absolute_paths(value: Any) -> list[str]:
-    """Every absolute path found in the strings of ``value`` (empty for a portable one)."""
-    found: list[str] = []
-
-    def visit(item: Any) -> None:
-        if isinstance(item, dict):
-            for key, inner in item.items():
-                visit(key)
-                visit(inner)
-        elif isinstance(item, list | tuple):
-            for inner in item:
-                visit(inner)
-        elif isinstance(item, str):
-            found.extend(ABSOLUTE.findall(item))
-
-    visit(value)
-    return found
-
-
 def _anchors(
     run_root: str | Path | None, run_dir: str | Path | None
 ) -> list[tuple[Path, str | None]]:

@@ -43,15 +43,34 @@ def spread(values: list[float], digits: int) -> str:
     return mean + (f" ± {statistics.stdev(values):.{digits}f}" if len(values) > 1 else "")
 
 
-def _cells(
-    seeds: dict[int | None, dict[str, dict[int, float]]], digits: int
-) -> tuple[list[str], list[str]]:
-    """Walking and average cells at :data:`SUMMARY_MS`, and the actions averaged over."""
+#: The summary's cells: walking and the average over the entry's actions, at SUMMARY_MS.
+CELLS = [(what, ms) for what in ("walking", "average") for ms in SUMMARY_MS]
+
+
+def seed_cells(
+    runs: list[Results], metric: str = "euler"
+) -> tuple[dict[int | None, dict[tuple[str, int], float]], list[str]]:
+    """seed -> (walking or "average", ms) -> error, and the actions averaged over (a seed
+    that lacks one of them has no average)."""
+    seeds = per_seed(runs, metric)
     actions = sorted({a for by_action in seeds.values() for a in by_action}, key=ACTIONS.index)
-    walking = [[s["walking"][ms] for s in seeds.values() if "walking" in s] for ms in SUMMARY_MS]
-    full = [s for s in seeds.values() if set(s) == set(actions)]  # seeds with every action
-    average = [[statistics.fmean(s[a][ms] for a in actions) for s in full] for ms in SUMMARY_MS]
-    return [spread(v, digits) for v in [*walking, *average]], actions
+    values: dict[int | None, dict[tuple[str, int], float]] = {}
+    for seed, by_action in seeds.items():
+        cells = {
+            ("walking", ms): by_action["walking"][ms] for ms in SUMMARY_MS if "walking" in by_action
+        }
+        if set(by_action) == set(actions):
+            for ms in SUMMARY_MS:
+                cells[("average", ms)] = statistics.fmean(by_action[a][ms] for a in actions)
+        values[seed] = cells
+    return values, actions
+
+
+def _cells(runs: list[Results], metric: str, digits: int) -> tuple[list[str], list[str]]:
+    """The summary's cells over the seeds, and the actions averaged over."""
+    values, actions = seed_cells(runs, metric)
+    shown = [spread([v[key] for v in values.values() if key in v], digits) for key in CELLS]
+    return shown, actions
 
 
 def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
@@ -69,8 +88,8 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
     entries = sorted(by_entry, key=place)
     paper = published()
     header = ["row", "steps", "precision", "seeds"]
-    header += [f"{what} {ms}" for what in ("walking", "average") for ms in SUMMARY_MS]
-    header += [f"MPJPE {what} {ms}" for what in ("walking", "average") for ms in SUMMARY_MS]
+    header += [f"{what} {ms}" for what, ms in CELLS]
+    header += [f"MPJPE {what} {ms}" for what, ms in CELLS]
     shown = []
     for entry in entries:
         group = by_entry[entry]
@@ -79,8 +98,8 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
         steps = int(first.step or 0)
         precision = str((first.provenance or {}).get("precision") or "") if steps else ""
         seeds = sorted({r.seed for r in group if r.seed is not None}) if steps else []
-        euler, actions = _cells(per_seed(group, "euler"), 2)
-        mpjpe, _ = _cells(per_seed(group, "mpjpe"), 1)
+        euler, actions = _cells(group, "euler", 2)
+        mpjpe, _ = _cells(group, "mpjpe", 1)
         theirs = [paper.get((row, "walking"), {}).get(ms) for ms in SUMMARY_MS]
         if actions and all((row, a) in paper for a in actions):
             theirs += [statistics.fmean(paper[(row, a)][ms] for a in actions) for ms in SUMMARY_MS]
@@ -119,28 +138,6 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
     ]
 
 
-def _seed_values(
-    runs: list[Results], metric: str = "euler"
-) -> dict[int | None, dict[tuple[str, int], float]]:
-    """seed -> (walking or "average", ms) -> error, at :data:`SUMMARY_MS`."""
-    seeds = per_seed(runs, metric)
-    actions = sorted({a for by_action in seeds.values() for a in by_action}, key=ACTIONS.index)
-    values: dict[int | None, dict[tuple[str, int], float]] = {}
-    for seed, by_action in seeds.items():
-        cells = {
-            ("walking", ms): by_action["walking"][ms] for ms in SUMMARY_MS if "walking" in by_action
-        }
-        if set(by_action) == set(actions):
-            cells.update(
-                {
-                    ("average", ms): statistics.fmean(by_action[a][ms] for a in actions)
-                    for ms in SUMMARY_MS
-                }
-            )
-        values[seed] = cells
-    return values
-
-
 def precision_section(runs: list[Results], base: dict[str, str]) -> list[str]:
     """For a row trained in two precisions at the same steps with a seed in common: that
     seed's difference between the precisions beside the seed spread of the entry with more
@@ -159,7 +156,7 @@ def precision_section(runs: list[Results], base: dict[str, str]) -> list[str]:
                 pb = str((second.provenance or {}).get("precision"))
                 if first.step != second.step or not (pa == "bf16-mixed" and pb == "32-true"):
                     continue
-                va, vb = _seed_values(by_entry[a]), _seed_values(by_entry[b])
+                va, vb = seed_cells(by_entry[a])[0], seed_cells(by_entry[b])[0]
                 common = sorted(s for s in set(va) & set(vb) if s is not None)
                 if not common:
                     continue

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from motionlab.training.precision import short
+from motionlab.training.precision import LONG, short
 from motionlab.training.segments import KEY as SEGMENTS_KEY
 
 #: The steps of a plan entry that names none (the record's budget).
@@ -108,6 +108,8 @@ class JobState:
     done_as: str | None = None  # the record's folder that holds it, when done
     seconds_per_step: float | None = None
     speed_source: str = ""
+    #: the segments its last checkpoint carries (a partial or running job)
+    segments: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def steps_left(self) -> int:
@@ -194,24 +196,26 @@ def job_states(jobs: list[Job], record: Path, run_root: Path) -> list[JobState]:
         run = run_root / job.name
         if done.is_file():
             states.append(JobState(job, "done", job.steps, done_as=job.name))
-        elif is_locked(run):
-            step = _step_of(run)
-            states.append(JobState(job, "running", step))
-        elif (step := _step_of(run)) > 0:
-            states.append(JobState(job, "partial", step))
+            continue
+        step, segments = _last_checkpoint(run)
+        if is_locked(run):
+            states.append(JobState(job, "running", step, segments=segments))
+        elif step > 0:
+            states.append(JobState(job, "partial", step, segments=segments))
         else:
             states.append(JobState(job, "missing"))
     return states
 
 
-def _step_of(run: Path) -> int:
+def _last_checkpoint(run: Path) -> tuple[int, list[dict[str, Any]]]:
+    """The step and segments of ``run``'s ``last.ckpt``; (0, []) without a readable one."""
     last = run / "checkpoints" / "last.ckpt"
     if not last.is_file():
-        return 0
+        return 0, []
     try:
-        return checkpoint_step(last)[0]
+        return checkpoint_step(last)
     except Exception:  # a checkpoint being replaced or unreadable: train from its folder
-        return 0
+        return 0, []
 
 
 def speed_from_segments(
@@ -305,7 +309,8 @@ def is_locked(run: Path) -> bool:
 
 
 def _long(precision_short: str) -> str:
-    return {"bf16": "bf16-mixed", "fp32": "32-true"}.get(precision_short, precision_short)
+    """``bf16`` -> ``bf16-mixed``: the precision a job folder's short form names."""
+    return LONG.get(precision_short, precision_short)
 
 
 @dataclass

@@ -20,6 +20,8 @@ AUTO = "auto"
 BF16_CPU_FLAGS = ("amx_bf16", "avx512_bf16")
 #: The short form of a precision in a job's folder name (``10k_bf16``).
 SHORT = {"bf16-mixed": "bf16", "32-true": "fp32", "32": "fp32", "bf16-true": "bf16true"}
+#: A short form's precision as a run is given it.
+LONG = {"bf16": "bf16-mixed", "fp32": "32-true", "bf16true": "bf16-true"}
 
 
 @dataclass(frozen=True)

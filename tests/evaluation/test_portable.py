@@ -2,7 +2,16 @@
 
 from __future__ import annotations
 
-from motionlab.evaluation.portable import PROJECT, absolute_paths, portable
+import re
+
+from motionlab.evaluation.portable import PROJECT, portable
+
+#: An absolute path in a string: a "/" that starts a token, then a folder name.
+ABSOLUTE = re.compile(r"(?:^|(?<=[\s'\"=\[,(]))/\w[^\s'\",\]\[()]*")
+
+
+def absolute_paths(values: dict[str, str]) -> list[str]:
+    return [path for text in values.values() for path in ABSOLUTE.findall(text)]
 
 
 def test_paths_become_relative_to_the_project_or_the_run_root() -> None:
