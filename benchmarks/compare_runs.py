@@ -1,6 +1,6 @@
 """Two training runs' errors side by side: e.g. the same seed in fp32 and in bf16-mixed.
 
-    python benchmarks/compare_runs.py RUN_A RUN_B [--metric euler|mm]
+    python benchmarks/compare_runs.py RUN_A RUN_B [--metric euler|mm|mpjpe]
 
 Each RUN is a run folder (with results.json) or a results.json. Prints a markdown table
 per action and the average: A, B and B - A at every evaluated horizon, then the largest
@@ -10,18 +10,17 @@ absolute difference, and each run's precision, seed, steps and wall time when kn
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
-from typing import Any
 
-from motionlab.evaluation.scoring import METRICS
+from motionlab.evaluation.metrics import METRIC_REGISTRY
+from motionlab.evaluation.schema import Results, read_results
 
 
-def load(path: str) -> tuple[Path, dict[str, Any]]:
+def load(path: str) -> tuple[Path, Results]:
     file = Path(path)
     if file.is_dir():
         file = file / "results.json"
-    return file.parent, json.loads(file.read_text())
+    return file.parent, read_results(file)
 
 
 def wall_time(run: Path) -> str:
@@ -32,11 +31,12 @@ def wall_time(run: Path) -> str:
     return f"{(end.stat().st_mtime - start.stat().st_mtime) / 60:.1f} min"
 
 
-def describe(run: Path, results: dict[str, Any]) -> str:
-    trainer = (results.get("config") or {}).get("trainer", {})
+def describe(run: Path, results: Results) -> str:
+    trainer = (results.config or {}).get("trainer", {})
+    seed, step = "?" if results.seed is None else results.seed, results.step or "?"
     return (
-        f"{run}: precision {trainer.get('precision', '?')}, seed {results.get('seed', '?')}, "
-        f"{results.get('step', '?')} steps, wall {wall_time(run)}"
+        f"{run}: precision {trainer.get('precision', '?')}, seed {seed}, "
+        f"{step} steps, wall {wall_time(run)}"
     )
 
 
@@ -44,18 +44,22 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_a")
     parser.add_argument("run_b")
-    parser.add_argument("--metric", choices=sorted(METRICS), default="euler")
+    parser.add_argument("--metric", choices=list(METRIC_REGISTRY), default="euler")
     args = parser.parse_args()
     (run_a, a), (run_b, b) = load(args.run_a), load(args.run_b)
-    suffix = METRICS[args.metric]
-    ms = [m for m in a["ms"] if m in b["ms"]]
+    actions_a = a.first.actions_of(args.metric) or {}
+    actions_b = b.first.actions_of(args.metric) or {}
+    ms = [m for m in a.ms if m in b.ms]
     rows = {
-        action: (a["actions" + suffix][action], b["actions" + suffix][action])
-        for action in a["actions" + suffix]
-        if action in b["actions" + suffix]
+        action: (actions_a[action], actions_b[action])
+        for action in actions_a
+        if action in actions_b
     }
-    rows[f"average ({len(rows)})"] = (a["average" + suffix], b["average" + suffix])
-    number = ".1f" if args.metric == "mm" else ".3f"
+    rows[f"average ({len(rows)})"] = (
+        a.first.average_of(args.metric) or {},
+        b.first.average_of(args.metric) or {},
+    )
+    number = f".{METRIC_REGISTRY[args.metric].digits + 1}f"
     print("A = " + describe(run_a, a))
     print("B = " + describe(run_b, b))
     print()

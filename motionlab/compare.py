@@ -20,8 +20,8 @@ import numpy as np
 from motionlab.config.friendly import friendly_errors
 from motionlab.data.window_draws import OFFICIAL, PROTOCOLS
 from motionlab.evaluation.intervals import Bootstrap, average_interval, paired_difference
+from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.evaluation.schema import Results, ResultsError, read_results
-from motionlab.evaluation.scoring import METRIC_REGISTRY
 from motionlab.reporting.across_protocols import per_window_views
 from motionlab.reporting.markdown import markdown_table
 

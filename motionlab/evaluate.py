@@ -14,7 +14,6 @@ The table goes to the terminal; the files go to the Hydra run folder under outpu
 from __future__ import annotations
 
 from datetime import datetime, timezone
-from typing import Any
 
 import hydra
 from hydra.utils import instantiate
@@ -26,11 +25,12 @@ from motionlab.config.overrides import hydra_command
 from motionlab.config.targets import load_forecaster
 from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import Evaluation
+from motionlab.evaluation.schema import Results
 from motionlab.models.contract import device_of
 from motionlab.training.provenance import git_commit, provenance
 
 
-def evaluate(cfg: DictConfig) -> dict[str, Any]:
+def evaluate(cfg: DictConfig) -> Results:
     """Evaluate what ``cfg`` names on the protocol; return the results."""
     check(cfg, EVALUATE_RULES)
     started, code = datetime.now(timezone.utc), git_commit()
@@ -39,9 +39,9 @@ def evaluate(cfg: DictConfig) -> dict[str, Any]:
     results = evaluation(
         forecaster.model, forecaster.data, horizon_ms=int(cfg.horizon_ms), name=forecaster.name
     )
-    results["provenance"] = provenance(device_of(forecaster.model), None, started, code)
-    results["row"], results["trained_on"] = forecaster.row, forecaster.trained_on
-    results["config"] = OmegaConf.to_container(cfg, resolve=True)
+    results.provenance = provenance(device_of(forecaster.model), None, started, code)
+    results.row, results.trained_on = forecaster.row, forecaster.trained_on
+    results.config = OmegaConf.to_container(cfg, resolve=True)
     return results
 
 

@@ -33,6 +33,7 @@ from motionlab.config.resume import checkpoint_and_run, resumed, started_as
 from motionlab.config.rows import row_of
 from motionlab.evaluation.results import VALIDATION_FILE, print_and_write
 from motionlab.evaluation.runner import Evaluation
+from motionlab.evaluation.schema import Results
 from motionlab.models.contract import is_trainable
 from motionlab.models.weights import read_state_dict
 from motionlab.training.build import build
@@ -60,7 +61,7 @@ from motionlab.training.selection import (
 )
 
 
-def train(cfg: DictConfig) -> dict[str, Any]:
+def train(cfg: DictConfig) -> Results | None:
     """Fit, then evaluate; returns the results of the checkpoint ``select=`` names (the
     final weights unless the run holds subject 11 out, :mod:`motionlab.training.selection`).
 
@@ -72,9 +73,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     return train_and_select(cfg)[0]
 
 
-def train_and_select(cfg: DictConfig) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+def train_and_select(cfg: DictConfig) -> tuple[Results | None, dict[str, Results]]:
     """:func:`train`, and for a run that holds subject 11 out the results under the other
-    checkpoint rules too, by rule (empty otherwise)."""
+    checkpoint rules too, by rule (empty otherwise); None in a data-parallel run's other
+    processes."""
     check(cfg, TRAIN_RULES)
     ckpt_path = str(checkpoint_and_run(str(cfg.ckpt_path))[0]) if cfg.ckpt_path else None
     if ckpt_path:
@@ -117,7 +119,7 @@ def train_and_select(cfg: DictConfig) -> tuple[dict[str, Any], dict[str, dict[st
         ckpt_path = str(interrupted)
     trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path, weights_only=True)
     if not trainer.is_global_zero:  # data-parallel: one process evaluates and writes
-        return {}, {}
+        return None, {}
     first = started_as(cfg)  # a resumed run folder: the command the run began with
     made = provenance(
         module.device,
@@ -141,9 +143,9 @@ def _select(
     module: MotionForecaster,
     datamodule: MotionDataModule,
     cfg: DictConfig,
-    final: dict[str, Any],
+    final: Results,
     rule: str,
-) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+) -> tuple[Results, dict[str, Results]]:
     """Every kept checkpoint scored on subjects 11 and 5 (``selection.csv``), then the
     results under each rule: ``rule``'s, and the others' by rule. ``last`` is the final
     weights (``final``, already scored)."""
@@ -154,18 +156,18 @@ def _select(
         model, datamodule.load(), kept_checkpoints(run_dir / "checkpoints"), horizon_ms
     )
     write_scores(scores, run_dir)
-    by_rule: dict[str, dict[str, Any]] = {}
+    by_rule: dict[str, Results] = {}
     for name in RULES:
         pick = chosen(scores, name)
         if name == "last":
-            results, step = final, int(final["step"])
+            results, step = final, int(final.step or 0)
         else:
             model.load_state_dict(read_state_dict(pick.path))
             results = _final_results(
-                module, datamodule, cfg, final["provenance"], pick.step, pick.path.name
+                module, datamodule, cfg, final.provenance or {}, pick.step, pick.path.name
             )
             step = pick.step
-        results["selection"] = {
+        results.selection = {
             "rule": name,
             "title": TITLES[name],
             "headline": name == rule,  # the one the run's own results.json carries
@@ -185,24 +187,24 @@ def _final_results(
     made: dict[str, Any],
     step: int,
     checkpoint: str | None,
-) -> dict[str, Any]:
+) -> Results:
     """The final weights scored by ``cfg.eval``, with what the report needs to group runs
     (row, action trained on, seed, config) and how the run was made."""
     evaluation: Evaluation = instantiate(cfg.eval, _convert_="all")
     results = evaluation(
         module.model.to(module.device), datamodule.load(), horizon_ms=int(cfg.eval_horizon_ms)
     )
-    results["provenance"] = made
-    results["row"] = module.hparams.row
-    results["trained_on"] = datamodule.trained_on
-    results["seed"] = int(cfg.seed)
-    results["step"] = step
-    results["checkpoint"] = checkpoint
-    results["config"] = OmegaConf.to_container(cfg, resolve=True)
+    results.provenance = made
+    results.row = module.hparams.row
+    results.trained_on = datamodule.trained_on
+    results.seed = int(cfg.seed)
+    results.step = step
+    results.checkpoint = checkpoint
+    results.config = OmegaConf.to_container(cfg, resolve=True)
     return results
 
 
-def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
+def record_folder(cfg: DictConfig, results: Results) -> Path | None:
     """Where ``record=DIR`` keeps this job's results: ``DIR/<job name>``, the name a sweep
     gives the job's folder, or for a single run the name the campaign gives the same job
     (``residual_sup_ma/10k_bf16/seed1``; a baseline: its row)."""
@@ -217,15 +219,15 @@ def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
     elif first is not None and first.sweep_job is not None:
         name = first.sweep_job
     else:
-        trained_on = results.get("trained_on", "all")
+        trained_on = results.trained_on or "all"
         experiment = first.experiment if first else hydra_cfg.runtime.choices.get("experiment")
-        step = int(results.get("step") or 0)
+        step = int(results.step or 0)
         name = Job(
             experiment or "run",
             trained_on if isinstance(trained_on, str) and trained_on != "all" else None,
             int(cfg.seed) if step else None,  # baselines have no seed
             step,
-            results["provenance"].get("precision"),
+            (results.provenance or {}).get("precision"),
         ).name
     return Path(to_absolute_path(str(cfg.record))) / name
 

@@ -56,6 +56,7 @@ def s5_positions(real_data: Path) -> MotionData:
 
 
 def score_random256(config: dict[str, Any], weights: Path, data: MotionData) -> dict[str, Any]:
-    """The model ``config`` describes, with ``weights`` loaded, scored on random256 (1 s)."""
+    """The model ``config`` describes, with ``weights`` loaded, scored on random256 (1 s),
+    as its results.json holds it."""
     model, _ = build_forecaster({**config, "weights": str(weights)}, data.width)
-    return evaluate_model(model, data, horizon_ms=1000, protocols=("random256",))
+    return evaluate_model(model, data, horizon_ms=1000, protocols=("random256",)).to_dict()

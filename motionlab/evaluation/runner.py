@@ -16,11 +16,9 @@ from motionlab.data.window_draws import ALL_STRIDE, OFFICIAL, get_protocol
 from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.evaluation.forecast import protocol_forecaster
 from motionlab.evaluation.intervals import Bootstrap, average_interval, mean_interval
-from motionlab.evaluation.schema import REPEATED
+from motionlab.evaluation.metrics import METRIC_REGISTRY, MIN_GT_STD
+from motionlab.evaluation.schema import MetricScores, ProtocolScores, Results
 from motionlab.evaluation.scoring import (
-    METRIC_REGISTRY,
-    METRICS,
-    MIN_GT_STD,
     REPORT_MS,
     Forecast,
     frame_of_ms,
@@ -64,14 +62,13 @@ def evaluate_model(
     protocols: Sequence[str] = (OFFICIAL.name,),
     stride: int = ALL_STRIDE,
     bootstrap: Bootstrap | None = None,
-) -> dict[str, Any]:
+) -> Results:
     """Evaluate on every action of ``data`` with test recordings; list the others.
 
-    Returns the ``results.json`` structure: ``protocols`` maps each protocol to its
-    per-action errors at the reported ms, their average over the evaluated actions, the
-    bootstrap intervals of both, each window's errors at the reported ms and the windows
-    themselves; the first protocol's numbers (and per-frame curves) are repeated at the
-    top level, as in a single-protocol file.
+    Returns the typed results: each protocol's per-metric errors per action at the
+    reported ms, their average over the evaluated actions, the bootstrap intervals of
+    both, each window's errors at the reported ms, the per-frame curves and the windows
+    themselves.
     """
     frames = horizon_ms // FRAME_MS
     bootstrap = bootstrap or Bootstrap()
@@ -79,27 +76,21 @@ def evaluate_model(
     device = device_of(model)
     reported = [m for m in ms if m <= horizon_ms]
     forecast = protocol_forecaster(model, data.normalization)
-    results: dict[str, Any] = {
-        "model": name or model_name(model),
-        "source": data.source,
-        "ms": reported,
-        "bootstrap": bootstrap.describe(),
-        "protocols": {
+    return Results(
+        model=name or model_name(model),
+        source=data.source,
+        ms=reported,
+        bootstrap=bootstrap.describe(),
+        protocols={
             protocol: score_protocol(
                 forecast, data, protocol, frames, reported, stride, bootstrap, device
             )
             for protocol in protocols
         },
-    }
-    first = results["protocols"][protocols[0]]
-    results.update({key: first[key] for key in REPEATED if key in first})
-    # per-frame curves: every protocol's, and the first's again at the top level (the figures)
-    per_frame = [f"per_frame{suffix}" for suffix in METRICS.values()]
-    results.update({key: first[key] for key in per_frame if key in first})
-    results["evaluated_actions"] = list(data.evaluable_actions)
-    results["missing_actions"] = list(data.missing_actions)
-    results["missing_recordings"] = [s.relpath for s in data.missing]
-    return results
+        evaluated_actions=list(data.evaluable_actions),
+        missing_actions=list(data.missing_actions),
+        missing_recordings=[s.relpath for s in data.missing],
+    )
 
 
 def score_protocol(
@@ -111,7 +102,7 @@ def score_protocol(
     stride: int,
     bootstrap: Bootstrap,
     device: torch.device,
-) -> dict[str, Any]:
+) -> ProtocolScores:
     """One protocol's numbers, intervals and per-window errors (see :func:`evaluate_model`)."""
     # each action's windows drawn once: cut from the starts the file lists
     starts = {
@@ -124,33 +115,31 @@ def score_protocol(
     per_window = window_errors(forecast, windows, data.normalization)
     curves = mean_over_windows(per_window)
     columns = [frame_of_ms(m) for m in reported]
-    scored: dict[str, Any] = {
-        "protocol": protocol_description(
+    scores = ProtocolScores(
+        protocol=protocol_description(
             protocol, frames, {a: len(w) for a, w in windows.items()}, stride
         ),
-        "windows": {a: [list(w) for w in starts[a]] for a in windows},
-        "intervals": {},
-    }
-    for metric, suffix in METRICS.items():
-        if metric not in per_window:  # not defined for this model (Euler angles of a 3D one)
-            continue
+        windows={a: [list(w) for w in starts[a]] for a in windows},
+        intervals={},
+    )
+    for metric, errors in per_window.items():  # the metrics that apply to this forecast
         picked = {action: pick_ms(curve, reported) for action, curve in curves[metric].items()}
-        scored["actions" + suffix] = {
-            a: {str(m): v for m, v in p.items()} for a, p in picked.items()
-        }
-        scored["average" + suffix] = (
-            {str(m): sum(p[m] for p in picked.values()) / len(picked) for m in reported}
-            if picked
-            else {}
-        )
-        scored["per_frame" + suffix] = {a: c.tolist() for a, c in curves[metric].items()}
-        at_ms = {a: e[:, columns].double().cpu().numpy() for a, e in per_window[metric].items()}
+        at_ms = {a: e[:, columns].double().cpu().numpy() for a, e in errors.items()}
         # each window's errors at the reported ms, in the protocol's window order, kept two
-        # digits finer than tables show them (the intervals above use the exact values)
+        # digits finer than tables show them (the intervals use the exact values)
         digits = METRIC_REGISTRY[metric].digits + 2
-        scored["per_window" + suffix] = {a: np.round(e, digits).tolist() for a, e in at_ms.items()}
-        scored["intervals"][metric] = window_intervals(at_ms, reported, bootstrap)
-    return scored
+        scores.metrics[metric] = MetricScores(
+            actions={a: {str(m): v for m, v in p.items()} for a, p in picked.items()},
+            average=(
+                {str(m): sum(p[m] for p in picked.values()) / len(picked) for m in reported}
+                if picked
+                else {}
+            ),
+            per_frame={a: c.tolist() for a, c in curves[metric].items()},
+            per_window={a: np.round(e, digits).tolist() for a, e in at_ms.items()},
+        )
+        scores.intervals[metric] = window_intervals(at_ms, reported, bootstrap)
+    return scores
 
 
 def window_intervals(
@@ -188,7 +177,7 @@ class Evaluation:
 
     def __call__(
         self, model: nn.Module, data: MotionData, horizon_ms: int, name: str | None = None
-    ) -> dict[str, Any]:
+    ) -> Results:
         return evaluate_model(
             model,
             data,

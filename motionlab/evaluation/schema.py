@@ -1,9 +1,14 @@
-"""The typed ``results.json``: what every command writes and every reader reads.
+"""The typed results and the one place their files' layout is written and read.
 
-:class:`Results` is one file; :class:`ProtocolScores` one protocol's part of it. Writing
-(:meth:`Results.to_json`) gives the layout :func:`motionlab.evaluation.runner.evaluate_model`
-returns, key for key in its order, through :func:`compact_json`: the protocols, the first
-protocol's numbers repeated at the top level, then what training adds. Reading
+:class:`Results` is one ``results.json``; :class:`ProtocolScores` one protocol's part of
+it, :class:`MetricScores` one metric's under it. The evaluator
+(:func:`motionlab.evaluation.runner.evaluate_model`) returns a :class:`Results`; the
+commands add what training knows and :func:`write_results` writes it, as
+``results.json`` (:meth:`Results.to_json`, through :func:`compact_json`: the protocols,
+the first protocol's numbers repeated at the top level, then what training adds) and
+``results.csv`` (:func:`csv_rows`). A metric's keys are its name in the registry of
+:mod:`motionlab.evaluation.metrics` plus its suffix, so a new metric needs no change
+here. Reading
 (:func:`read_results`) also accepts the single-protocol layout (no ``protocols``: the
 official protocol's numbers at the top level, each window's errors at every predicted
 frame), converted in one place, :func:`_from_single_protocol`. A file that is not JSON,
@@ -12,8 +17,9 @@ or JSON but not a results file, raises :class:`ResultsError`, one line naming th
 
 from __future__ import annotations
 
+import csv
 import json
-from dataclasses import MISSING, dataclass, field, fields
+from dataclasses import MISSING, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -22,19 +28,22 @@ import numpy as np
 from motionlab.data.h36m import FRAME_MS
 from motionlab.data.window_draws import OFFICIAL
 from motionlab.errors import DataError
-from motionlab.evaluation.scoring import METRICS, frame_of_ms
+from motionlab.evaluation.metrics import METRIC_REGISTRY, suffixes
+from motionlab.evaluation.portable import portable
+from motionlab.evaluation.scoring import frame_of_ms
 
-#: What a file repeats at its top level from its first protocol, in this order.
-REPEATED = (
-    "protocol",
-    "actions",
-    "average",
-    "actions_mm",
-    "average_mm",
-    "actions_mpjpe",
-    "average_mpjpe",
-    "intervals",
-)
+
+def repeated() -> tuple[str, ...]:
+    """What a file repeats at its top level from its first protocol, in this order: its
+    description, each metric's per-action and average errors, the intervals."""
+    per_metric = [f"{key}{suffix}" for suffix in suffixes().values() for key in SUMMARY_KEYS]
+    return ("protocol", *per_metric, "intervals")
+
+
+#: A metric's keys in a protocol (each + the metric's suffix), in the order written.
+METRIC_KEYS = ("actions", "average", "per_frame", "per_window")
+#: Of those, what the top level repeats from the first protocol (then ``per_frame``).
+SUMMARY_KEYS = ("actions", "average")
 
 
 class ResultsError(DataError):
@@ -55,8 +64,26 @@ PerAction = dict[str, dict[str, float]]
 
 
 @dataclass(kw_only=True)
+class MetricScores:
+    """One metric's numbers under one protocol, stored as ``<key><suffix>`` (``actions``,
+    ``actions_mm``, ...; the suffix is the metric's, :mod:`motionlab.evaluation.metrics`)."""
+
+    actions: PerAction | None = _field("action -> ms -> the mean error over its windows", dict)
+    average: dict[str, float] | None = _field(
+        "ms -> the mean of ``actions`` over the evaluated actions ({} with none)", dict
+    )
+    per_frame: dict[str, list[float]] | None = _field(
+        "action -> the mean error at every predicted frame", dict
+    )
+    per_window: dict[str, list[list[float]]] | None = _field(
+        "action -> each window's error at each reported ms (windows x ms)", dict
+    )
+
+
+@dataclass(kw_only=True)
 class ProtocolScores:
-    """One protocol's numbers: per action and on average, per window, with intervals."""
+    """One protocol's numbers: per metric, action and on average, per window, with
+    intervals. A model in 3D has no ``euler`` entry (no angles to score)."""
 
     protocol: dict[str, Any] | None = _field(
         "what was computed: name, subject, windows per action, fps, frames, metrics", dict
@@ -67,35 +94,9 @@ class ProtocolScores:
     intervals: dict[str, dict[str, dict[str, list[float]]]] | None = _field(
         "metric -> action or 'average' -> ms -> [low, high] of the bootstrap interval", dict
     )
-    actions: PerAction | None = _field(
-        "action -> ms -> mean Euler-angle error (absent for a model in 3D: no angles)", dict
-    )
-    average: dict[str, float] | None = _field(
-        "ms -> the mean of ``actions`` over the evaluated actions ({} with none)", dict
-    )
-    per_frame: dict[str, list[float]] | None = _field(
-        "action -> the mean Euler-angle error at every predicted frame", dict
-    )
-    per_window: dict[str, list[list[float]]] | None = _field(
-        "action -> each window's Euler-angle error at each reported ms (windows x ms)", dict
-    )
-    actions_mm: PerAction | None = _field(
-        "action -> ms -> mean position error of the 22 moving joints (mm)", dict
-    )
-    average_mm: dict[str, float] | None = _field("ms -> the mean of ``actions_mm``", dict)
-    per_frame_mm: dict[str, list[float]] | None = _field(
-        "action -> the mean 3D joint error (mm) at every predicted frame", dict
-    )
-    per_window_mm: dict[str, list[list[float]]] | None = _field(
-        "action -> each window's 3D joint error (mm) at each reported ms", dict
-    )
-    actions_mpjpe: PerAction | None = _field("action -> ms -> mean MPJPE (mm), the field's", dict)
-    average_mpjpe: dict[str, float] | None = _field("ms -> the mean of ``actions_mpjpe``", dict)
-    per_frame_mpjpe: dict[str, list[float]] | None = _field(
-        "action -> the mean MPJPE (mm) at every predicted frame", dict
-    )
-    per_window_mpjpe: dict[str, list[list[float]]] | None = _field(
-        "action -> each window's MPJPE (mm) at each reported ms", dict
+    metrics: dict[str, MetricScores] = field(
+        default_factory=dict,
+        metadata={"help": "metric name -> its numbers, written after ``intervals``"},
     )
     extra: dict[str, Any] = field(
         default_factory=dict,
@@ -104,36 +105,60 @@ class ProtocolScores:
 
     def per_frame_of(self, metric: str) -> dict[str, list[float]] | None:
         """action -> the metric's mean error at every predicted frame, if kept."""
-        return getattr(self, "per_frame" + METRICS[metric])
+        return self._of(metric).per_frame
 
     def actions_of(self, metric: str) -> PerAction | None:
-        """``actions`` or ``actions_mm``: the metric's per-action errors, if scored."""
-        return getattr(self, "actions" + METRICS[metric])
+        """action -> ms -> the metric's mean error, if scored."""
+        return self._of(metric).actions
 
     def average_of(self, metric: str) -> dict[str, float] | None:
-        return getattr(self, "average" + METRICS[metric])
+        return self._of(metric).average
+
+    def intervals_of(self, metric: str) -> dict[str, dict[str, list[float]]]:
+        """action or "average" -> ms -> [low, high] ({} where none were computed)."""
+        return (self.intervals or {}).get(metric, {})
 
     def window_errors(self, metric: str) -> dict[str, np.ndarray] | None:
         """action -> (windows, ms) float array of the metric's per-window errors."""
-        per_window = getattr(self, "per_window" + METRICS[metric])
+        per_window = self._of(metric).per_window
         if per_window is None:
             return None
         return {a: np.asarray(v, dtype=float) for a, v in per_window.items()}
 
     def scored_metrics(self) -> list[str]:
-        """The metrics this protocol has per-action numbers for, in ``METRICS`` order."""
-        return [m for m in METRICS if self.actions_of(m) is not None]
+        """The metrics this protocol has per-action numbers for, in registry order."""
+        return [m for m in METRIC_REGISTRY if self.actions_of(m) is not None]
+
+    def name_or(self, key: str) -> str:
+        """The name its description gives the protocol (``key``, the name it is stored
+        under, where the description is absent)."""
+        return (self.protocol or {}).get("name", key)
+
+    def _of(self, metric: str) -> MetricScores:
+        return self.metrics.get(metric) or MetricScores()
 
     @classmethod
     def from_dict(cls, data: Any, where: str) -> ProtocolScores:
-        scores = cls(**_parse(cls, data, where))
+        values = _parse(cls, data, where)
+        rest, metrics = values.pop("extra"), {}
+        for name, suffix in suffixes().items():
+            found = {key: rest.pop(key + suffix) for key in METRIC_KEYS if key + suffix in rest}
+            if found:
+                checked = _parse(MetricScores, found, where, suffix=suffix)
+                checked.pop("extra")
+                metrics[name] = MetricScores(**checked)
+        scores = cls(**values, metrics=metrics, extra=rest)
         if not scores.scored_metrics():
-            names = ", ".join(repr("actions" + suffix) for suffix in METRICS.values())
+            names = ", ".join(repr("actions" + suffix) for suffix in suffixes().values())
             raise ResultsError(f"{where}: not a motionlab results file (none of {names})")
         return scores
 
     def to_dict(self) -> dict[str, Any]:
-        return _unparse(self)
+        data = _unparse(self, with_extra=False)
+        for name, scores in self.metrics.items():
+            suffix = METRIC_REGISTRY[name].suffix
+            data.update({key + suffix: value for key, value in _unparse(scores).items()})
+        return {**data, **self.extra}
 
 
 @dataclass(kw_only=True)
@@ -149,15 +174,6 @@ class Results:
     bootstrap: dict[str, Any] | None = _field("how the intervals were resampled", dict)
     protocols: dict[str, ProtocolScores] = _field(
         "protocol name -> its numbers; the first is repeated at the top level", dict, required=True
-    )
-    per_frame: dict[str, list[float]] | None = _field(
-        "action -> the first protocol's mean Euler-angle error at every predicted frame", dict
-    )
-    per_frame_mm: dict[str, list[float]] | None = _field(
-        "action -> the first protocol's mean 3D joint error (mm) at every predicted frame", dict
-    )
-    per_frame_mpjpe: dict[str, list[float]] | None = _field(
-        "action -> the first protocol's mean MPJPE (mm) at every predicted frame", dict
     )
     evaluated_actions: list[str] | None = _field("the actions with test recordings", list)
     missing_actions: list[str] | None = _field("the actions without: no numbers", list)
@@ -212,7 +228,8 @@ class Results:
                 )
             data = _from_single_protocol(data, where)
         _horizons(data, where)
-        values = _parse(cls, data, where, ignored=REPEATED)
+        data = _per_frame_into_first(data)
+        values = _parse(cls, data, where, ignored=(*repeated(), *_per_frame_keys()))
         if not values["protocols"]:
             raise ResultsError(f"{where}: not a motionlab results file (no protocol scored)")
         values["protocols"] = {
@@ -222,16 +239,22 @@ class Results:
         return cls(**values, file=file)
 
     def to_dict(self) -> dict[str, Any]:
-        """The file's content: the protocols, then the first one's numbers again, then the
-        rest, each key absent where its field is None."""
+        """The file's content: the protocols, then the first one's numbers again (its
+        summary, then its per-frame curves, which the figures read), then the rest, each
+        key absent where its field is None."""
         data: dict[str, Any] = {}
         for key, value in _unparse(self).items():
             data[key] = value
             if key == "protocols":
                 data[key] = {name: scores.to_dict() for name, scores in value.items()}
                 first = self.first.to_dict()
-                data.update({k: first[k] for k in REPEATED if k in first})
+                data.update({k: first[k] for k in repeated() if k in first})
+                data.update({k: first[k] for k in _per_frame_keys() if k in first})
         return data
+
+    def per_frame_of(self, metric: str) -> dict[str, list[float]] | None:
+        """The first protocol's per-frame curves of ``metric`` (what the figures draw)."""
+        return self.first.per_frame_of(metric)
 
     def to_json(self) -> str:
         return compact_json(self.to_dict()) + "\n"
@@ -239,6 +262,57 @@ class Results:
     def write(self, path: Path) -> Path:
         path.write_text(self.to_json())
         return path
+
+
+def without_machine_paths(results: Results) -> Results:
+    """``results`` with no absolute path of this machine in the fields that hold strings
+    (:mod:`motionlab.evaluation.portable`): the data source, provenance, configuration."""
+    paths = (results.config or {}).get("paths") or {}
+    where = {"run_root": paths.get("run_root"), "run_dir": paths.get("run_dir")}
+    return replace(
+        results,
+        source=portable(results.source, **where),
+        provenance=portable(results.provenance, **where),
+        config=portable(results.config, **where),
+        extra=portable(results.extra, **where),
+    )
+
+
+def write_results(results: Results, folder: str | Path) -> list[Path]:
+    """Write ``results.json`` and ``results.csv`` (per metric: each action, then the
+    average), naming no absolute path of this machine."""
+    results = without_machine_paths(results)
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    json_file = results.write(folder / "results.json")
+    csv_file = folder / "results.csv"
+    with csv_file.open("w", newline="") as handle:
+        csv.writer(handle).writerows(csv_rows(results))
+    return [json_file, csv_file]
+
+
+def csv_rows(results: Results) -> list[list[str]]:
+    """results.csv: a header, then per protocol and metric each action's mean and bounds
+    at every reported ms (the average after the actions, the missing actions empty)."""
+    ms, model = results.ms, results.model
+    rows: list[list[Any]] = [["model", "protocol", "metric", "action", "bound", *ms]]
+    for name, scores in results.protocols.items():
+        protocol = scores.name_or(name)
+        for metric in scores.scored_metrics():
+            intervals = scores.intervals_of(metric)
+            means = {**(scores.actions_of(metric) or {})}
+            if average := scores.average_of(metric):
+                means["average"] = average
+            for action, values in means.items():
+                lead = [model, protocol, metric, action]
+                rows.append([*lead, "mean", *(f"{values[str(m)]:.6f}" for m in ms)])
+                if action in intervals:
+                    for i, bound in enumerate(("low", "high")):
+                        cells = (f"{intervals[action][str(m)][i]:.6f}" for m in ms)
+                        rows.append([*lead, bound, *cells])
+            for action in results.missing_actions or []:
+                rows.append([model, protocol, metric, action, "mean", *([""] * len(ms))])
+    return rows
 
 
 def read_results(file: Path) -> Results:
@@ -260,8 +334,8 @@ def _from_single_protocol(data: dict[str, Any], where: str) -> dict[str, Any]:
     protocol's, and its per-window errors (at every predicted frame) are cut to the
     reported ms, as every protocol's are stored."""
     columns = [frame_of_ms(m) for m in _horizons(data, where)]
-    scores = {key: data[key] for key in REPEATED if key in data}
-    for suffix in METRICS.values():
+    scores = {key: data[key] for key in repeated() if key in data}
+    for suffix in suffixes().values():
         per_window = data.get("per_window" + suffix)
         if not isinstance(per_window, dict):
             continue
@@ -275,9 +349,28 @@ def _from_single_protocol(data: dict[str, Any], where: str) -> dict[str, Any]:
                 f"{where}: not a motionlab results file ('per_window{suffix}' is not "
                 "windows x predicted frames per action)"
             ) from None
-    dropped = {*REPEATED, *(f"per_window{s}" for s in METRICS.values())}
+    dropped = {*repeated(), *(f"per_window{s}" for s in suffixes().values())}
     rest = {k: v for k, v in data.items() if k not in dropped}
     return {**rest, "protocols": {OFFICIAL.name: scores}}
+
+
+def _per_frame_keys() -> list[str]:
+    return [f"per_frame{suffix}" for suffix in suffixes().values()]
+
+
+def _per_frame_into_first(data: dict[str, Any]) -> dict[str, Any]:
+    """A file whose per-frame curves are only at its top level (written before every
+    protocol kept its own) with them in its first protocol, where they belong."""
+    protocols = data.get("protocols")
+    if not isinstance(protocols, dict) or not protocols:
+        return data
+    name, first = next(iter(protocols.items()))
+    if not isinstance(first, dict):
+        return data
+    missing = {k: data[k] for k in _per_frame_keys() if k in data and k not in first}
+    if not missing:
+        return data
+    return {**data, "protocols": {**protocols, name: {**first, **missing}}}
 
 
 def _horizons(data: dict[str, Any], where: str) -> list[int]:
@@ -292,9 +385,12 @@ def _horizons(data: dict[str, Any], where: str) -> list[int]:
     return ms
 
 
-def _parse(cls: type, data: Any, where: str, ignored: tuple[str, ...] = ()) -> dict[str, Any]:
-    """``data``'s values for ``cls``'s stored fields, each checked against its JSON type;
-    keys ``cls`` does not name go to ``extra``, except those in ``ignored``."""
+def _parse(
+    cls: type, data: Any, where: str, ignored: tuple[str, ...] = (), suffix: str = ""
+) -> dict[str, Any]:
+    """``data``'s values for ``cls``'s stored fields, each checked against its JSON type
+    (named, in messages, with ``suffix``: a metric's keys); keys ``cls`` does not name go
+    to ``extra``, except those in ``ignored``."""
     if not isinstance(data, dict):
         raise ResultsError(f"{where}: not a motionlab results file (not a JSON object)")
     stored = [f for f in fields(cls) if "kind" in f.metadata]
@@ -302,13 +398,16 @@ def _parse(cls: type, data: Any, where: str, ignored: tuple[str, ...] = ()) -> d
     for f in stored:
         if f.name not in data:
             if f.default is MISSING:
-                raise ResultsError(f"{where}: not a motionlab results file (no {f.name!r})")
+                raise ResultsError(
+                    f"{where}: not a motionlab results file (no {f.name + suffix!r})"
+                )
             continue
         value = data[f.name]
         if value is not None and not isinstance(value, f.metadata["kind"]):
             raise ResultsError(
                 f"{where}: not a motionlab results file "
-                f"({f.name!r} is a JSON {_json_type(value)}, not {_kind_name(f.metadata['kind'])})"
+                f"({f.name + suffix!r} is a JSON {_json_type(value)}, "
+                f"not {_kind_name(f.metadata['kind'])})"
             )
         values[f.name] = value
     names = {f.name for f in stored}
@@ -316,9 +415,9 @@ def _parse(cls: type, data: Any, where: str, ignored: tuple[str, ...] = ()) -> d
     return values
 
 
-def _unparse(instance: Any) -> dict[str, Any]:
+def _unparse(instance: Any, with_extra: bool = True) -> dict[str, Any]:
     """``instance``'s stored fields in their order (None ones left out, unless written as
-    null beside another field), then its ``extra`` keys."""
+    null beside another field), then its ``extra`` keys (if it has them, and asked)."""
     data: dict[str, Any] = {}
     for f in fields(instance):
         if "kind" not in f.metadata:
@@ -327,7 +426,7 @@ def _unparse(instance: Any) -> dict[str, Any]:
         partner = f.metadata.get("null_with")
         if value is not None or (partner and getattr(instance, partner) is not None):
             data[f.name] = value
-    return {**data, **instance.extra}
+    return {**data, **getattr(instance, "extra", {})} if with_extra else data
 
 
 def _json_type(value: Any) -> str:

@@ -1,5 +1,6 @@
-"""The error measures: the official Euler-angle distance, and two 3D joint errors (the
-field's MPJPE and the mean over the 22 moving joints), per window and frame."""
+"""Scoring a forecast on windows: every registered metric
+(:mod:`motionlab.evaluation.metrics`) per window and predicted frame, their means, and
+the reported milliseconds picked from them."""
 
 from __future__ import annotations
 
@@ -8,17 +9,14 @@ from dataclasses import dataclass
 
 import torch
 
-from motionlab.data.h36m import FRAME_MS, GLOBAL_COLUMNS
+from motionlab.data.h36m import FRAME_MS
 from motionlab.data.normalization import Normalization
-from motionlab.data.skeleton import MOVING_JOINTS
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
-from motionlab.evaluation.kinematics import euler_positions, field_mpjpe, moving_joint_error
+from motionlab.evaluation.metrics import METRIC_REGISTRY, ScoredFrames
 
 #: Milliseconds reported by the paper (80-400) and by later work (560, 1000).
 REPORT_MS: tuple[int, ...] = (80, 160, 320, 400, 560, 1000)
-#: A ground-truth column that moves less than this over the evaluated frames is skipped.
-MIN_GT_STD = 1e-4
 
 
 def frame_of_ms(ms: int) -> int:
@@ -26,22 +24,6 @@ def frame_of_ms(ms: int) -> int:
     if ms % FRAME_MS or ms <= 0:
         raise ConfigError(f"{ms} ms is not a positive multiple of {FRAME_MS} ms")
     return ms // FRAME_MS - 1
-
-
-def euler_error(predicted: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
-    """Per-window, per-frame error between Euler poses: (B, T, 99) x2 -> (B, T).
-
-    The global columns are zeroed in both; the columns kept are those whose ground truth
-    varies (std > 1e-4) over the evaluated frames of that window - chosen from the ground
-    truth, never from the prediction.
-    """
-    predicted = predicted.clone()
-    target = target.clone()
-    predicted[..., :GLOBAL_COLUMNS] = 0
-    target[..., :GLOBAL_COLUMNS] = 0
-    keep = target.std(dim=1, correction=0, keepdim=True) > MIN_GT_STD
-    squared = torch.where(keep, (target - predicted) ** 2, torch.zeros_like(target))
-    return squared.sum(dim=-1).sqrt()
 
 
 def to_euler(normalized: torch.Tensor, normalization: Normalization) -> torch.Tensor:
@@ -63,53 +45,6 @@ class Forecast:
         return self.predict(observed, frames)
 
 
-@dataclass(frozen=True)
-class Metric:
-    """An error every evaluation reports, defined once: its key suffix in results.json
-    (``actions`` + suffix, ...), how tables title and print it, and what it computes."""
-
-    name: str
-    suffix: str
-    title: str
-    digits: int
-    description: str
-
-
-#: Every metric, in the order tables show them.
-METRIC_REGISTRY: dict[str, Metric] = {
-    metric.name: metric
-    for metric in (
-        Metric(
-            "euler",
-            "",
-            "Euler-angle error",
-            2,
-            "sqrt of summed squared Euler-angle differences, global columns zeroed",
-        ),
-        Metric(
-            "mm",
-            "_mm",
-            "mean position error of the 22 moving joints (mm)",
-            1,
-            "mean per-joint position error in mm over the 22 moving joints, global "
-            "translation and rotation removed",
-        ),
-        Metric(
-            "mpjpe",
-            "_mpjpe",
-            "MPJPE (mm)",
-            1,
-            "the field's MPJPE: mean over all 32 joints of the position error in mm at each "
-            "frame, global translation and root rotation zeroed; the 22 predicted joints "
-            "written into the ground truth's 32, the 6 joints that sit on others copied "
-            "from them",
-        ),
-    )
-}
-#: Metric name -> the suffix of its keys in results.json ("actions", "actions_mm", ...).
-METRICS: dict[str, str] = {name: metric.suffix for name, metric in METRIC_REGISTRY.items()}
-
-
 def window_errors(
     forecast: Forecast,
     windows: Mapping[str, torch.Tensor],
@@ -119,13 +54,13 @@ def window_errors(
 ) -> dict[str, dict[str, torch.Tensor]]:
     """Each window's error per predicted frame: {metric: {action: (windows, T)}}.
 
-    ``windows[action]`` is (N, source_frames + T, width) standardised. Metrics: "euler"
-    (the paper's; only for a forecast in angles), "mm" (mean position error of the 22
-    moving joints) and "mpjpe" (the field's 32-joint MPJPE), see :data:`METRIC_REGISTRY`.
-    Kept per window so that two models can be compared on the same windows (paired).
+    ``windows[action]`` is (N, source_frames + T, width) standardised. The metrics are
+    every one in :data:`~motionlab.evaluation.metrics.METRIC_REGISTRY` that applies to
+    the forecast (the Euler-angle error needs a forecast in angles). Kept per window so
+    that two models can be compared on the same windows (paired).
     """
-    scored = [m for m in METRICS if forecast.angles or m != "euler"]
-    errors: dict[str, dict[str, torch.Tensor]] = {metric: {} for metric in scored}
+    scored = [m for m in METRIC_REGISTRY.values() if m.applies_to(forecast.angles)]
+    errors: dict[str, dict[str, torch.Tensor]] = {metric.name: {} for metric in scored}
     if not windows:
         return errors
     # one forecast for every action's windows together (the model reads its weights once
@@ -138,14 +73,10 @@ def window_errors(
     sizes = [len(windows[a]) for a in actions]
     pairs = zip(actions, predicted.split(sizes), target.split(sizes), strict=True)
     for action, action_predicted, action_target in pairs:
-        true_joints = euler_positions(action_target)
-        if forecast.angles:
-            errors["euler"][action] = euler_error(action_predicted, action_target)
-            moving = euler_positions(action_predicted)[..., list(MOVING_JOINTS), :]
-        else:
-            moving = action_predicted
-        errors["mm"][action] = moving_joint_error(moving, true_joints)
-        errors["mpjpe"][action] = field_mpjpe(moving, true_joints)
+        # each space computed once per action, whichever metrics read it
+        frames = ScoredFrames(action_predicted, action_target, forecast.angles)
+        for metric in scored:
+            errors[metric.name][action] = metric.compute(frames)
     return errors
 
 

@@ -22,9 +22,9 @@ from motionlab.evaluation.intervals import (
     mean_interval,
     seeds_interval,
 )
+from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
-from motionlab.evaluation.scoring import METRIC_REGISTRY, METRICS
 from motionlab.reporting.field3d import METRIC as FIELD_METRIC
 from motionlab.reporting.field3d import field_section
 from motionlab.reporting.markdown import markdown_table
@@ -62,7 +62,9 @@ def per_window_views(results: Results) -> dict[str, dict[str, dict[str, np.ndarr
     and metrics it kept per-window errors of."""
     views: dict[str, dict[str, dict[str, np.ndarray]]] = {}
     for name, scores in results.protocols.items():
-        metrics = {m: errors for m in METRICS if (errors := scores.window_errors(m)) is not None}
+        metrics = {
+            m: errors for m in METRIC_REGISTRY if (errors := scores.window_errors(m)) is not None
+        }
         if metrics:
             views[name] = metrics
     return views
@@ -185,7 +187,7 @@ def protocol_sections(
 
 def _rows_without_angles(cells: dict, protocol: str) -> list[str]:
     """The rows scored under ``protocol`` in 3D but not in Euler angles."""
-    rows_of = {m: {k[2] for k in cells if k[:2] == (protocol, m)} for m in METRICS}
+    rows_of = {m: {k[2] for k in cells if k[:2] == (protocol, m)} for m in METRIC_REGISTRY}
     return sorted(rows_of[FIELD_METRIC] - rows_of["euler"])
 
 

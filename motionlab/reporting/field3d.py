@@ -12,7 +12,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from motionlab.evaluation.intervals import Bootstrap
-from motionlab.evaluation.scoring import METRIC_REGISTRY
+from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.reference import published_field_3d
 from motionlab.reporting.markdown import markdown_table
 

@@ -26,7 +26,7 @@ from motionlab.reporting.entries import labelled
 from motionlab.reporting.figures import plot_error_curves, plot_training_curves
 from motionlab.reporting.leaderboard import leaderboard_only, leaderboard_section
 from motionlab.reporting.markdown import markdown_table
-from motionlab.reporting.summary import precision_section, summary_section
+from motionlab.reporting.summary import data_of, precision_section, summary_section
 from motionlab.reporting.training_curves import curves_section, late_swing, row_curves
 
 log = logging.getLogger(__name__)
@@ -85,8 +85,8 @@ def gather(runs: list[Results]) -> dict[tuple[str, str], Cell]:
     """Group per-action errors by (row, action); a single-action run counts only for its own."""
     cells: dict[tuple[str, str], Cell] = defaultdict(Cell)
     for results in runs:
-        row, curves = paper_row(results), results.per_frame or {}
-        for action, values in (results.first.actions or {}).items():  # none for a 3D model
+        row, curves = paper_row(results), results.per_frame_of("euler") or {}
+        for action, values in (results.first.actions_of("euler") or {}).items():  # none in 3D
             if not counts_for(results, action):
                 continue
             cell = cells[(row, action)]
@@ -135,9 +135,56 @@ def _fmt(cell: Cell | None, ms: int) -> str:
     return f"{cell.mean(ms):.2f}" + (f" ± {std:.2f}" if std is not None else "")
 
 
-def build_report(runs: list[Results]) -> tuple[str, list[list[str]]]:
-    """The markdown report and the CSV rows (long format)."""
-    runs, base = labelled(runs)
+@dataclass(frozen=True)
+class Comparison:
+    """One cell of the paper's tables: ours (the mean over the runs that give it, their
+    std where several) beside the printed value; None where either is missing."""
+
+    table: str
+    row: str
+    action: str
+    ms: int
+    ours: float | None
+    std: float | None
+    runs: int
+    paper: float | None
+
+    @property
+    def diff(self) -> float | None:
+        """Ours minus the paper's."""
+        return None if self.ours is None or self.paper is None else self.ours - self.paper
+
+    def csv_row(self) -> list[str]:
+        """The cell as a report.csv row (:data:`CSV_HEADER`)."""
+        return [
+            self.table,
+            self.row,
+            self.action,
+            str(self.ms),
+            _number(self.ours, 4),
+            _number(self.std, 4),
+            str(self.runs),
+            _number(self.paper, 2),
+            _number(self.diff, 4),
+        ]
+
+
+#: report.csv's columns: one row per :class:`Comparison`.
+CSV_HEADER = ["table", "row", "action", "ms", "ours", "ours_std", "runs", "paper", "diff"]
+
+
+def _number(value: float | None, digits: int) -> str:
+    return "" if value is None else f"{value:.{digits}f}"
+
+
+def build_report(
+    runs: list[Results], base: dict[str, str] | None = None
+) -> tuple[str, list[Comparison]]:
+    """The paper's tables (markdown) and every cell of them, of ``runs``: entries already
+    labelled (:func:`motionlab.reporting.entries.labelled`) where ``base`` is given, else
+    labelled here."""
+    if base is None:
+        runs, base = labelled(runs)
     return _tables(gather(runs), len(runs), base)
 
 
@@ -163,7 +210,7 @@ class Evidence:
     swing: dict[tuple[str, str, int], tuple[float, float, int]]
 
     @classmethod
-    def of(cls, runs: list[Results], csv_rows: list[list[str]]) -> Evidence:
+    def of(cls, runs: list[Results], compared: list[Comparison]) -> Evidence:
         steps: dict[str, set[int]] = defaultdict(set)
         absent_training: dict[tuple[str, str], int] = {}
         for results in runs:
@@ -175,14 +222,14 @@ class Evidence:
             absent = [r for r in missing if f"S{TEST_SUBJECT}/" not in r]
             if not absent:
                 continue
-            counted = [a for a in results.first.actions or {} if counts_for(results, a)]
+            counted = [a for a in results.first.actions_of("euler") or {} if counts_for(results, a)]
             for action in [*counted, "average"]:
                 key = (row, action)
                 absent_training[key] = max(absent_training.get(key, 0), len(absent))
-        return cls(steps, absent_training, _zero_velocity_differences(csv_rows), late_swing(runs))
+        return cls(steps, absent_training, _zero_velocity_differences(compared), late_swing(runs))
 
     def causes(
-        self, table: str, row: str, action: str, cells: list[tuple[str, float, float]]
+        self, table: str, row: str, action: str, cells: list[tuple[int, float, float]]
     ) -> list[str]:
         """The causes for one (table, row, action)'s far cells, each ``(ms, diff, paper)``."""
         causes = []
@@ -213,7 +260,7 @@ class Evidence:
             )
         crossed = []
         for ms, _, paper in cells:
-            swing = self.swing.get((row, action, int(ms)))
+            swing = self.swing.get((row, action, ms))
             if swing is not None and swing[0] <= paper <= swing[1]:
                 crossed.append((ms, *swing))
         if crossed:
@@ -224,22 +271,22 @@ class Evidence:
         return causes
 
 
-def differences_section(runs: list[Results], csv_rows: list[list[str]]) -> list[str]:
+def differences_section(runs: list[Results], compared: list[Comparison]) -> list[str]:
     """Every cell further than ``NOTABLE`` from the paper, with what the runs show about
     it (:class:`Evidence`): fewer steps than the paper's, absent training recordings, the
     paper's own zero-velocity cell off the same way, the paper's value crossed during
     training; then Table 2's cells split by the zero-velocity test."""
-    far: dict[tuple[str, str, str], list[tuple[str, float, float]]] = defaultdict(list)
-    spreads: dict[tuple[str, str, str, str], float] = {}
-    for table, row, action, ms, _, std, _, paper, diff in csv_rows[1:]:
-        if diff and abs(float(diff)) > NOTABLE:
-            far[(table, row, action)].append((ms, float(diff), float(paper)))
-            if std:
-                spreads[(table, row, action, ms)] = float(std)
+    far: dict[tuple[str, str, str], list[tuple[int, float, float]]] = defaultdict(list)
+    spreads: dict[tuple[str, str, str, int], float] = {}
+    for c in compared:
+        if c.diff is not None and c.paper is not None and abs(c.diff) > NOTABLE:
+            far[(c.table, c.row, c.action)].append((c.ms, c.diff, c.paper))
+            if c.std is not None:
+                spreads[(c.table, c.row, c.action, c.ms)] = c.std
     lines = [f"## Cells more than {NOTABLE} from the paper", ""]
     if not far:
         return [*lines, "None.", ""]
-    evidence = Evidence.of(runs, csv_rows)
+    evidence = Evidence.of(runs, compared)
     for (table, row, action), cells in far.items():
         reason = "; ".join(evidence.causes(table, row, action, cells)) or "no cause the runs show"
         shown = ", ".join(
@@ -247,14 +294,14 @@ def differences_section(runs: list[Results], csv_rows: list[list[str]]) -> list[
             for ms, diff, _ in cells
         )
         lines.append(f"- {table}, {row}, {action}: {shown} ({reason})")
-    return [*lines, "", *_zero_velocity_agreement(csv_rows, evidence.zero_velocity_off)]
+    return [*lines, "", *_zero_velocity_agreement(compared, evidence.zero_velocity_off)]
 
 
-def budget_section(csv_rows: list[list[str]], base: dict[str, str]) -> list[str]:
+def budget_section(compared: list[Comparison], base: dict[str, str]) -> list[str]:
     """For each row trained both at the record's 10,000 steps and at the paper's 100,000:
     which of its cells moved towards the paper's with the longer budget and which did not,
     the test of "the budget" as the cause of a far cell."""
-    diffs = {(t, row, a, ms): float(d) for t, row, a, ms, *_, d in csv_rows[1:] if d}
+    diffs = {(c.table, c.row, c.action, c.ms): c.diff for c in compared if c.diff is not None}
     lines = []
     for entry, row in sorted(base.items()):
         if entry == row or "[100k steps" not in entry:
@@ -289,17 +336,17 @@ def _against_spread(difference: float, std: float | None) -> str:
 
 
 def _zero_velocity_agreement(
-    csv_rows: list[list[str]], zero_velocity_off: dict[tuple[str, str], float]
+    compared: list[Comparison], zero_velocity_off: dict[tuple[str, int], float]
 ) -> list[str]:
     """How far Table 2's trained cells are from the paper, split by whether the paper's
     zero-velocity cell for the same action and horizon is the protocol's: the evidence
     for reading a far Table 2 cell as the paper's printing rather than our training."""
     split: dict[bool, list[float]] = {True: [], False: []}
-    for table, row, action, ms, *_, diff in csv_rows[1:]:
-        zero = zero_velocity_off.get((action, ms))
-        trained = row != "Zero-velocity" and action != "average"
-        if table == "Table 2" and trained and diff and zero is not None:
-            split[abs(zero) <= NOTABLE].append(abs(float(diff)))
+    for c in compared:
+        zero = zero_velocity_off.get((c.action, c.ms))
+        trained = c.row != "Zero-velocity" and c.action != "average"
+        if c.table == "Table 2" and trained and c.diff is not None and zero is not None:
+            split[abs(zero) <= NOTABLE].append(abs(c.diff))
     if not split[True] or not split[False]:
         return []
     return [
@@ -312,21 +359,32 @@ def _zero_velocity_agreement(
     ]
 
 
-def _zero_velocity_differences(csv_rows: list[list[str]]) -> dict[tuple[str, str], float]:
+def _zero_velocity_differences(compared: list[Comparison]) -> dict[tuple[str, int], float]:
     """Our zero-velocity minus the paper's, by (action, ms). Zero-velocity needs no training,
     so where its printed cell is off, the paper scored that action and horizon otherwise
     than the protocol does, and its trained cells there may be off with it."""
     return {
-        (action, ms): float(diff)
-        for _, row, action, ms, *_, diff in csv_rows[1:]
-        if row == "Zero-velocity" and diff
+        (c.action, c.ms): c.diff
+        for c in compared
+        if c.row == "Zero-velocity" and c.diff is not None
     }
 
 
 def runs_section(runs: list[Results], folder: Path) -> list[str]:
-    """How each run was made: job (below ``folder``), row, steps, precision, device,
-    commit, wall time."""
-    header = ["job", "row", "trained on", "seed", "steps", "precision", "device", "commit", "min"]
+    """How each run was made: job (below ``folder``), row, what it trained on and whether
+    its data were complete, seed, steps, precision, device, commit, wall time."""
+    header = [
+        "job",
+        "row",
+        "trained on",
+        "data",
+        "seed",
+        "steps",
+        "precision",
+        "device",
+        "commit",
+        "min",
+    ]
     return ["## Runs", "", *markdown_table(header, (_run_cells(r, folder) for r in runs)), ""]
 
 
@@ -338,6 +396,7 @@ def _run_cells(results: Results, folder: Path) -> list[str]:
         job_of(results, folder),
         paper_row(results),
         trained_on if isinstance(trained_on, str) else ", ".join(trained_on),
+        data_of(results),
         "" if results.seed is None else str(results.seed),
         "" if results.step is None else str(results.step),
         str(made.get("precision") or ""),
@@ -349,8 +408,8 @@ def _run_cells(results: Results, folder: Path) -> list[str]:
 
 def _tables(
     cells: dict[tuple[str, str], Cell], runs: int, base: dict[str, str] | None = None
-) -> tuple[str, list[list[str]]]:
-    """Markdown and CSV rows from gathered cells (``runs``: how many results went in;
+) -> tuple[str, list[Comparison]]:
+    """Markdown and every compared cell from gathered cells (``runs``: how many results went in;
     ``base``: an entry's paper row, for an entry named after its steps and precision)."""
     paper, base = published(), base or {}
     our_rows = sorted({row for row, _ in cells})
@@ -362,7 +421,7 @@ def _tables(
         f"diff = ours - paper; {MISSING} = not run or not evaluable.",
         "",
     ]
-    csv_rows = [["table", "row", "action", "ms", "ours", "ours_std", "runs", "paper", "diff"]]
+    compared: list[Comparison] = []
     paper_rows = {r for rows, _ in table_layout().values() for r in rows}
     for table, (rows, actions) in table_layout().items():
         # rows of our own (a study, a researcher's model), in the tables they have numbers for
@@ -395,18 +454,17 @@ def _tables(
                     mine = ours.mean(ms) if ours is not None else None
                     pub = theirs[ms] if theirs else None
                     diffs.append(MISSING if mine is None or pub is None else _signed(mine - pub))
-                    csv_rows.append(
-                        [
+                    compared.append(
+                        Comparison(
                             table,
                             row,
                             action,
-                            str(ms),
-                            "" if mine is None else f"{mine:.4f}",
-                            "" if ours is None or ours.std(ms) is None else f"{ours.std(ms):.4f}",
-                            str(ours.runs(ms) if ours is not None else 0),
-                            "" if pub is None else f"{pub:.2f}",
-                            "" if mine is None or pub is None else f"{mine - pub:.4f}",
-                        ]
+                            ms,
+                            mine,
+                            None if ours is None else ours.std(ms),
+                            0 if ours is None else ours.runs(ms),
+                            pub,
+                        )
                     )
                 published_cells = [f"{theirs[ms]:.2f}" if theirs else MISSING for ms in PAPER_MS]
                 shown.append([label, *(_fmt(ours, m) for m in PAPER_MS), *published_cells, *diffs])
@@ -422,7 +480,7 @@ def _tables(
                 "protocol's.",
                 "",
             ]
-    return "\n".join(lines), csv_rows
+    return "\n".join(lines), compared
 
 
 def curves_by_row(cells: dict[tuple[str, str], Cell]) -> dict[str, dict[str, list[float]]]:
@@ -459,7 +517,7 @@ def write_report(
     out.mkdir(parents=True, exist_ok=True)
     markdown_path = markdown_path or out / "report.md"
     cells = gather(runs)
-    markdown, csv_rows = _tables(cells, len(runs), base)
+    markdown, compared = build_report(runs, base)
     figure = plot_error_curves(
         curves_by_row(cells),
         FIGURE_ACTIONS,
@@ -484,8 +542,8 @@ def write_report(
         written.append(training_figure)
 
     extra = [
-        *differences_section(runs, csv_rows),
-        *budget_section(csv_rows, base),
+        *differences_section(runs, compared),
+        *budget_section(compared, base),
         *precision_section(runs, base),
         *([notes.read_text().rstrip(), ""] if notes.is_file() else []),
         f"![Error vs time, Figure 3's actions]({link(figure)})",
@@ -502,5 +560,5 @@ def write_report(
     print(markdown)
     markdown_path.write_text(markdown.rstrip("\n") + "\n")
     with (out / "report.csv").open("w", newline="") as handle:
-        csv.writer(handle).writerows(csv_rows)
+        csv.writer(handle).writerows([CSV_HEADER, *(c.csv_row() for c in compared)])
     return [*written, *([bands] if bands else [])]

@@ -87,7 +87,7 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
 
     entries = sorted(by_entry, key=place)
     paper = published()
-    header = ["row", "steps", "precision", "seeds"]
+    header = ["row", "steps", "precision", "seeds", "data"]
     header += [f"{what} {ms}" for what, ms in CELLS]
     header += [f"MPJPE {what} {ms}" for what, ms in CELLS]
     shown = []
@@ -118,6 +118,7 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
                 f"{steps:,}" if steps else "",
                 SHORT.get(precision, precision),
                 ", ".join(map(str, seeds)),
+                ", ".join(sorted({data_of(r) for r in group})),
                 *beside,
                 *mpjpe,
             ]
@@ -131,11 +132,21 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
         "brackets, and the field's MPJPE in mm (the paper has none). Several seeds give "
         "mean ± std; the seed spread is the yardstick for a distance to the paper. A "
         "row's runs in another budget or precision are their own entry (named after both), "
-        f"never averaged in. {MISSING}: not scored.",
+        "never averaged in. Data: complete, or how many of the recordings the run reads "
+        f"were absent from the copy it ran on. {MISSING}: not scored.",
         "",
         *markdown_table(header, shown),
         "",
     ]
+
+
+def data_of(results: Results) -> str:
+    """What a run read: "synthetic", "complete", or "N absent" (the recordings it would
+    read that its copy of the release lacked)."""
+    if ((results.config or {}).get("data") or {}).get("synthetic"):
+        return "synthetic"
+    absent = len(results.missing_recordings or [])
+    return f"{absent} absent" if absent else "complete"
 
 
 def precision_section(runs: list[Results], base: dict[str, str]) -> list[str]:

@@ -41,7 +41,7 @@ def test_compose_and_evaluate_running_average(synthetic_folder: Path, tmp_path: 
         f"data.path={synthetic_folder}",
         f"paths.run_dir={tmp_path}",
     )
-    results = evaluate(cfg)
+    results = evaluate(cfg).to_dict()  # as its results.json holds it
     assert results["model"] == "running_average_4"
     assert results["ms"] == [80, 160, 320, 400, 560, 1000]
     assert len(results["actions"]) == 15 and results["missing_actions"] == []
@@ -119,7 +119,7 @@ def test_results_carry_the_3d_error_beside_the_euler_error(
         f"paths.run_dir={tmp_path}",
     ]
     cfg = compose_config("evaluate", *overrides)
-    results = evaluate(cfg)
+    results = evaluate(cfg).to_dict()  # as its results.json holds it
     assert set(results["actions_mm"]) == set(results["actions"])
     assert len(results["per_frame_mm"]["walking"]) == 25
     for ms in (80, 400, 1000):  # the protocol's number, and the same computed by hand

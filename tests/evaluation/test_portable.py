@@ -39,7 +39,7 @@ def test_paths_become_relative_to_the_project_or_the_run_root() -> None:
 
 
 def test_results_written_by_the_schema_writer_are_portable(tmp_path) -> None:
-    from motionlab.evaluation.results import write_results
+    from motionlab.evaluation.schema import Results, write_results
 
     results = {
         "model": "zero_velocity",
@@ -48,7 +48,7 @@ def test_results_written_by_the_schema_writer_are_portable(tmp_path) -> None:
         "protocols": {"srnn8": {"actions": {"walking": {"80": 0.39}}, "average": {"80": 0.39}}},
         "provenance": {"command": f"python -m motionlab.evaluate record={tmp_path}/r"},
     }
-    [json_file, csv_file] = write_results(results, tmp_path)
+    [json_file, csv_file] = write_results(Results.from_dict(results), tmp_path)
     text = json_file.read_text()
     assert "/data/h36m" not in text and str(tmp_path) not in text
     assert '"source": "<elsewhere>/h3.6m.zip"' in text

@@ -9,7 +9,8 @@ import pytest
 import torch
 
 from motionlab.data.normalization import Normalization
-from motionlab.evaluation.scoring import euler_error, frame_of_ms, pick_ms, to_euler
+from motionlab.evaluation.metrics import euler_error
+from motionlab.evaluation.scoring import frame_of_ms, pick_ms, to_euler
 
 
 def moving_target(frames: int = 10) -> torch.Tensor:

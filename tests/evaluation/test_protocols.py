@@ -12,9 +12,8 @@ import pytest
 from motionlab.compare import compare
 from motionlab.data import load_motion_data
 from motionlab.evaluation.intervals import Bootstrap
-from motionlab.evaluation.results import write_results
 from motionlab.evaluation.runner import evaluate_model
-from motionlab.evaluation.schema import Results
+from motionlab.evaluation.schema import Results, write_results
 from motionlab.models import RunningAverage
 from motionlab.reporting.paper import write_report
 
@@ -29,7 +28,7 @@ def scored(synthetic_folder: Path) -> dict[int, dict]:
     return {
         frames: evaluate_model(
             RunningAverage(frames), data, horizon_ms=400, protocols=PROTOCOLS, stride=25
-        )
+        ).to_dict()
         for frames in (1, 4)
     }
 
@@ -64,7 +63,7 @@ def test_an_evaluation_is_written_key_for_key_in_its_order(scored, tmp_path: Pat
         return [keys(v) for v in value] if isinstance(value, list) else []
 
     results = {**scored[1], "row": None, "trained_on": "all", "step": 0, "checkpoint": None}
-    [written, _] = write_results(results, tmp_path)
+    [written, _] = write_results(Results.from_dict(results), tmp_path)
     read = json.loads(written.read_text())
     release = Path(results["source"])  # a synthetic release below the test's temporary folder
     assert read["source"] == f"<elsewhere>/{release.name}"
@@ -87,7 +86,7 @@ def test_the_paired_difference_is_the_difference_of_the_means(scored) -> None:
 
 def test_the_report_shows_each_protocol_and_the_ranking(scored, tmp_path: Path) -> None:
     for frames, results in scored.items():
-        write_results(results, tmp_path / f"ra{frames}")
+        write_results(Results.from_dict(results), tmp_path / f"ra{frames}")
     write_report(tmp_path)
     report = (tmp_path / "report.md").read_text()
     for name in PROTOCOLS:

@@ -56,7 +56,7 @@ def test_the_shared_copy_has_exactly_eleven_evaluable_actions(data, real_data: P
 )
 @pytest.mark.parametrize("action", ["walking", "eating", "smoking"])
 def test_baselines_reproduce_table1(data, frames: int, row: str, action: str) -> None:
-    results = evaluate_model(RunningAverage(frames), data, horizon_ms=400)
+    results = evaluate_model(RunningAverage(frames), data, horizon_ms=400).to_dict()
     ours = [round(results["actions"][action][str(ms)], 2) for ms in PAPER_MS]
     paper = [published()[(row, action)][ms] for ms in PAPER_MS]
     assert ours == paper
@@ -107,7 +107,9 @@ PREDICTED = [2, 3, 4, 5, 7, 8, 9, 10, 12, 13, 14, 15, 17, 18, 19, 21, 22, 25, 26
 @pytest.mark.parametrize("action", ["walking", "phoning"])
 def test_zero_velocity_mpjpe_is_the_fields_on_its_windows(data, real_data: Path, action):
     """The MPJPE the protocol reports equals the field's procedure run on the raw files."""
-    results = evaluate_model(RunningAverage(1), data, horizon_ms=1000, protocols=["random256"])
+    results = evaluate_model(
+        RunningAverage(1), data, horizon_ms=1000, protocols=["random256"]
+    ).to_dict()
     ours = results["protocols"]["random256"]["actions_mpjpe"][action]
     theirs = field_zero_velocity_mpjpe(real_data, action)
     for ms, value in ours.items():

@@ -10,8 +10,7 @@ from pathlib import Path
 import pytest
 
 from motionlab.errors import DataError
-from motionlab.evaluation.results import write_results
-from motionlab.evaluation.schema import Results, ResultsError, read_results
+from motionlab.evaluation.schema import Results, ResultsError, read_results, write_results
 from motionlab.reporting.paper import find_results
 
 REPO = Path(__file__).resolve().parents[2]
@@ -32,8 +31,8 @@ def _ids(files: list[Path]) -> list[str]:
 def test_a_committed_file_is_written_back_byte_for_byte(file: Path, tmp_path: Path) -> None:
     text = file.read_text()
     assert read_results(file).to_json() == text
-    # and from the dict a command hands over, as train and evaluate do
-    [written, _] = write_results(json.loads(text), tmp_path)
+    # and through the writer the commands end with
+    [written, _] = write_results(read_results(file), tmp_path)
     assert written.read_text() == text
 
 
@@ -73,10 +72,11 @@ def test_the_single_protocol_layout_is_read_as_the_official_protocol() -> None:
     assert list(results.protocols) == ["srnn8"]
     official = results.protocols["srnn8"]
     assert official.protocol == {"name": "srnn-8-windows-euler"}
-    assert official.actions == old["actions"] and official.average == old["average"]
-    assert official.per_window == {"walking": [[0.2, 0.4], [1.2, 1.4]]}
-    assert official.windows is None and official.actions_mm is None
-    assert results.per_frame == old["per_frame"]
+    euler = official.metrics["euler"]
+    assert euler.actions == old["actions"] and euler.average == old["average"]
+    assert euler.per_window == {"walking": [[0.2, 0.4], [1.2, 1.4]]}
+    assert official.windows is None and official.actions_of("mm") is None
+    assert results.per_frame_of("euler") == old["per_frame"] == euler.per_frame
 
 
 @pytest.mark.skipif(not SINGLE, reason="no committed results in the single-protocol layout")
@@ -84,7 +84,8 @@ def test_the_single_protocol_layout_is_read_as_the_official_protocol() -> None:
 def test_a_committed_single_protocol_file_reads(file: Path) -> None:
     data = json.loads(file.read_text())
     official = read_results(file).protocols["srnn8"]
-    assert official.actions == data["actions"] and official.actions_mm == data["actions_mm"]
+    assert official.actions_of("euler") == data["actions"]
+    assert official.actions_of("mm") == data["actions_mm"]
     walking = official.window_errors("euler")["walking"]
     assert walking.shape == (len(data["per_window"]["walking"]), len(data["ms"]))
     assert walking[3, -1] == data["per_window"]["walking"][3][data["ms"][-1] // 40 - 1]

@@ -68,7 +68,7 @@ def test_each_preset_matches_the_authors_procedure_to_a_hundredth_of_a_mm(
     name: str, weights: Path, data
 ) -> None:
     model, _ = build_forecaster({**preset(name), "weights": str(weights)}, data.width)
-    scored = evaluate_model(model, data, horizon_ms=1000, protocols=("random256",))
+    scored = evaluate_model(model, data, horizon_ms=1000, protocols=("random256",)).to_dict()
     reference = REFERENCE[PRESETS[name]]["actions"]
     assert set(scored["evaluated_actions"]) == set(reference)
     for action, theirs in reference.items():

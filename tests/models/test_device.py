@@ -68,8 +68,8 @@ def test_evaluation_follows_the_models_device(synthetic_folder):
     torch.manual_seed(0)
     data = load_motion_data(synthetic_folder, actions=["walking", "eating"], one_hot=True)
     model = Seq2SeqGRU(data.width, 64)
-    on_cpu = evaluate_model(copy.deepcopy(model), data, 400)
-    on_device = evaluate_model(copy.deepcopy(model).to(DEVICE), data, 400)
+    on_cpu = evaluate_model(copy.deepcopy(model), data, 400).to_dict()
+    on_device = evaluate_model(copy.deepcopy(model).to(DEVICE), data, 400).to_dict()
     for action, values in on_cpu["actions"].items():
         for ms, value in values.items():
             assert on_device["actions"][action][ms] == pytest.approx(value, rel=1e-4)

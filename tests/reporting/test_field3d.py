@@ -34,17 +34,17 @@ def test_a_3d_model_trains_loads_its_weights_and_is_reported(tmp_path: Path, cli
     # the run's own results (its other checkpoint rules lie below it, in selection/)
     [run] = [p.parent for p in (out / "train").rglob("results.json") if "selection" not in p.parts]
     results = read_results(run / "results.json")
-    assert results.step == 3 and results.first.actions is None  # no Euler angles
+    assert results.step == 3 and results.first.actions_of("euler") is None  # no Euler angles
     assert "Euler-angle error (srnn8): — (a model in 3D positions" in trained.stdout
     assert set(results.protocols) == {"srnn8", "random256"}
     # the average is the mean over the actions, by hand; each action's, the mean of its
     # 256 windows' own errors
     random256 = results.protocols["random256"]
-    by_hand = sum(v["1000"] for v in random256.actions_mpjpe.values()) / 2
-    assert random256.average_mpjpe["1000"] == pytest.approx(by_hand, rel=1e-9)
+    by_hand = sum(v["1000"] for v in random256.actions_of("mpjpe").values()) / 2
+    assert random256.average_of("mpjpe")["1000"] == pytest.approx(by_hand, rel=1e-9)
     for action, windows in random256.window_errors("mpjpe").items():
         assert len(windows) == 256
-        assert random256.actions_mpjpe[action]["1000"] == pytest.approx(
+        assert random256.actions_of("mpjpe")[action]["1000"] == pytest.approx(
             windows[:, -1].mean(), abs=0.01
         )
 
@@ -67,8 +67,8 @@ def test_a_3d_model_trains_loads_its_weights_and_is_reported(tmp_path: Path, cli
     assert scored.returncode == 0, scored.stderr[-3000:]
     [evaluated] = [read_results(p) for p in (out / "evaluate").rglob("results.json")]
     assert evaluated.model == "siMLPe (mine.pth)"
-    for action, values in results.first.actions_mpjpe.items():  # the same weights
-        assert evaluated.first.actions_mpjpe[action] == pytest.approx(values, rel=1e-6)
+    for action, values in results.first.actions_of("mpjpe").items():  # the same weights
+        assert evaluated.first.actions_of("mpjpe")[action] == pytest.approx(values, rel=1e-6)
 
     baseline = cli(
         "motionlab.evaluate",

@@ -76,8 +76,8 @@ def test_every_preset_runs_a_few_steps(tmp_path: Path, preset: str) -> None:
         overrides.append("model.hidden_size=16")
     results = train(compose_train(*overrides))
     # on synthetic data: the preset's row, marked so that it is never set beside the paper
-    assert results["row"] == compose_train(f"experiment={preset}").row + " (synthetic data)"
-    assert results["actions"]
+    assert results.row == compose_train(f"experiment={preset}").row + " (synthetic data)"
+    assert results.first.actions_of("euler")
 
 
 @pytest.mark.parametrize(("table", "jobs"), [("table1", 30), ("table2", 15), ("all", 41)])
@@ -141,8 +141,8 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     assert "0.50" in sa and "9.00" not in sa  # an eating model does not count for walking
     erd = next(x for x in walking.splitlines() if x.startswith("| ERD |"))
     assert erd.count("—") == 8 and "0.93" in erd  # never run: ours and diff missing
-    table = {(r[1], r[2], r[3]): r for r in rows[1:]}
-    assert table[("Residual sup. (MA)", "walking", "80")][6] == "2"
+    table = {(c.row, c.action, c.ms): c for c in rows}
+    assert table[("Residual sup. (MA)", "walking", 80)].runs == 2
     # an average over 2 of the 15 actions sits beside the paper's mean of the same 2
     average = next(
         x
@@ -150,12 +150,10 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
         if x.startswith("| Residual sup. (MA) (2 of 15 actions) |")
     )
     same_two = (paper[80] + published()[("Residual sup. (MA)", "eating")][80]) / 2
-    assert float(table[("Residual sup. (MA)", "average", "80")][7]) == pytest.approx(
-        same_two, abs=0.006
-    )
+    assert table[("Residual sup. (MA)", "average", 80)].paper == pytest.approx(same_two, abs=0.006)
     assert f"{(0.35 + 0.20) / 2 - same_two:+.2f}" in average
-    assert table[("Untied (MA)", "smoking", "400")][4] == ""
-    assert float(table[("Residual (SA)", "eating", "80")][4]) == pytest.approx(0.60)
+    assert table[("Untied (MA)", "smoking", 400)].ours is None
+    assert table[("Residual (SA)", "eating", 80)].ours == pytest.approx(0.60)
 
 
 def test_far_cells_name_the_papers_own_zero_velocity_when_it_is_off_the_same_way() -> None:
@@ -198,7 +196,7 @@ def test_report_command_writes_files(tmp_path: Path, caplog: pytest.LogCaptureFi
     assert f"skipping {tmp_path / 'broken' / 'results.json'}: not JSON" in caplog.text
     report = (tmp_path / "report.md").read_text()
     assert "1 runs." in report
-    assert "| run | Zero-velocity | all | 0 |" in report  # the runs table names the job
+    assert "| run | Zero-velocity | all | complete | 0 |" in report  # the runs table names the job
     assert [f.name for f in files] == ["report.md", "report.csv", "figure3.png"]
     assert all(f.stat().st_size > 0 for f in files)
     header = next(csv.reader((tmp_path / "report.csv").open()))
@@ -309,6 +307,8 @@ def test_entries_of_other_budgets_and_precisions_stand_apart(tmp_path: Path) -> 
         file = tmp_path / name / "results.json"
         data = json.loads(file.read_text())
         data.update(step=steps, checkpoint="final", provenance={"precision": precision})
+        if steps == 100_000:  # trained on a partial copy
+            data["missing_recordings"] = ["S7/walking_1.txt", "S8/walking_2.txt"]
         file.write_text(json.dumps(data))
     write_report(tmp_path)
     report = (tmp_path / "report.md").read_text()
@@ -321,7 +321,11 @@ def test_entries_of_other_budgets_and_precisions_stand_apart(tmp_path: Path) -> 
     hundred = lines["Residual sup. (MA) [100k steps, bf16]"]
     assert f"{paper[80] + 0.01:.2f}" in hundred and f"{paper[80]:.2f}" in hundred
     glance = report.split("## The record at a glance")[1].split("##")[0]
-    assert "| Residual sup. (MA) (1 action) | 10,000 | bf16 | 0, 1 | 0.35 ± 0.07" in glance
+    assert (
+        "| Residual sup. (MA) (1 action) | 10,000 | bf16 | 0, 1 | complete | 0.35 ± 0.07" in glance
+    )
+    # every entry says its steps and whether its data were complete
+    assert "| 100,000 | bf16 | 0 | 2 absent |" in glance
     budget = report.split("## The paper's budget")[1].split("##")[0]
     assert f"walking 80 ms {0.35 - paper[80]:+.2f} -> +0.01" in budget
     assert report.index("## The record at a glance") < report.index("## Table 1 — walking")

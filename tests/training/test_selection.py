@@ -42,17 +42,17 @@ def field_run(tmp_path_factory: pytest.TempPathFactory):
 
 def test_auto_chooses_on_s11_and_keeps_the_other_rules(field_run) -> None:
     run_dir, headline, others = field_run
-    assert headline["selection"]["rule"] == "s11" and headline["selection"]["headline"]
+    assert headline.selection["rule"] == "s11" and headline.selection["headline"]
     assert set(others) == {"last", "test"}
-    assert others["last"]["step"] == 4 and others["last"]["checkpoint"] == "final"
+    assert others["last"].step == 4 and others["last"].checkpoint == "final"
     with (run_dir / "selection.csv").open() as handle:
         scores = list(csv.DictReader(handle))
     assert [int(s["step"]) for s in scores] == [2, 4]
     best_s11 = min(scores, key=lambda s: (float(s["s11"]), int(s["step"])))
     best_s5 = min(scores, key=lambda s: (float(s["s5"]), int(s["step"])))
-    assert headline["step"] == int(best_s11["step"])
-    assert headline["checkpoint"] == f"step{int(best_s11['step']):06d}.ckpt"
-    assert others["test"]["step"] == int(best_s5["step"])
+    assert headline.step == int(best_s11["step"])
+    assert headline.checkpoint == f"step{int(best_s11['step']):06d}.ckpt"
+    assert others["test"].step == int(best_s5["step"])
 
 
 def test_the_criterion_on_s5_is_the_random256_average_the_evaluation_prints(field_run) -> None:
@@ -60,17 +60,17 @@ def test_the_criterion_on_s5_is_the_random256_average_the_evaluation_prints(fiel
     # the same checkpoint under random256 (runner.py), averaged over its ms
     _, headline, others = field_run
     for results in (headline, *others.values()):
-        if "s5" not in results["selection"]:
+        if "s5" not in results.selection:
             continue
-        printed = statistics.fmean(results["protocols"]["random256"]["average"].values())
-        assert results["selection"]["s5"] == pytest.approx(printed, rel=1e-4)
+        printed = statistics.fmean(results.protocols["random256"].average_of("euler").values())
+        assert results.selection["s5"] == pytest.approx(printed, rel=1e-4)
 
 
 def test_the_report_counts_the_run_once_and_the_leaderboard_shows_three_rules(
     field_run, tmp_path: Path
 ) -> None:
     run_dir, headline, others = field_run
-    from motionlab.evaluation.results import write_results
+    from motionlab.evaluation.schema import write_results
 
     write_results(headline, tmp_path / "run")
     for rule, results in others.items():

@@ -45,9 +45,9 @@ def test_every_switch_trains_and_evaluates(tmp_path: Path, model, weights, loss,
     if data == "unsup":
         overrides.append("data.one_hot=false")
     results = train(config(tmp_path, *overrides))
-    assert results["step"] == 2
-    assert results["model"] == "_".join([model, weights, loss])
-    assert len(results["actions"]) == 15
+    assert results.step == 2
+    assert results.model == "_".join([model, weights, loss])
+    assert len(results.first.actions_of("euler")) == 15
     assert (tmp_path / "checkpoints" / "last.ckpt").is_file()
     assert list((tmp_path / "tensorboard").glob("events.out.tfevents.*"))
 
@@ -85,7 +85,7 @@ def test_resume_reaches_the_same_weights(tmp_path: Path) -> None:
             f"ckpt_path={tmp_path / 'first/checkpoints/last.ckpt'}",
         )
     )
-    assert resumed["step"] == 6
+    assert resumed.step == 6
     straight, again = final_weights(tmp_path / "straight"), final_weights(tmp_path / "second")
     assert straight.keys() == again.keys()
     for key in straight:
@@ -118,7 +118,7 @@ def test_a_prior_work_run_resumed_mid_epoch_reaches_the_same_weights(tmp_path: P
         "trainer.max_steps=8",
         f"ckpt_path={tmp_path / 'first/checkpoints/last.ckpt'}",
     )
-    assert train(resumed)["step"] == 8
+    assert train(resumed).step == 8
     straight, again = final_weights(tmp_path / "straight"), final_weights(tmp_path / "second")
     for key in straight:
         assert torch.equal(straight[key], again[key]), key
@@ -137,9 +137,9 @@ def test_checkpoint_evaluates_without_training_data(tmp_path: Path) -> None:
         name="evaluate",
     )
     results = evaluate(cfg)
-    assert results["ms"] == [80, 160, 320, 400, 560, 1000]
-    assert len(results["actions"]) == 15
-    assert results["trained_on"] == "all" and results["row"] is None
+    assert results.ms == [80, 160, 320, 400, 560, 1000]
+    assert len(results.first.actions_of("euler")) == 15
+    assert results.trained_on == "all" and results.row is None
 
 
 @pytest.mark.slow
@@ -190,9 +190,9 @@ def test_resume_after_sigkill_matches_an_uninterrupted_run(tmp_path: Path) -> No
             tmp_path / "resumed", *common, f"ckpt_path={killed_dir / 'checkpoints' / 'last.ckpt'}"
         )
     )
-    assert resumed["step"] == 400
+    assert resumed.step == 400
     # the resumed segment trained only the steps after the checkpoint's, from its weights
-    made = resumed["provenance"]
+    made = resumed.provenance
     assert made["resumed_from"] == str(killed_dir / "checkpoints" / "last.ckpt")
     first, second = made["segments"]
     assert (first["steps_from"], first["steps_to"]) == (0, stopped["global_step"])
@@ -281,5 +281,5 @@ def test_a_checkpoint_of_a_partial_copy_is_scored_as_its_run_read_the_data(tmp_p
             run_dir=tmp_path / "eval",
         )
     )
-    assert scored["missing_actions"] == ["directions"]
-    assert "S5/directions_1.txt" in " ".join(scored["missing_recordings"])
+    assert scored.missing_actions == ["directions"]
+    assert "S5/directions_1.txt" in " ".join(scored.missing_recordings)
