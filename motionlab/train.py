@@ -35,6 +35,7 @@ from motionlab.evaluation.results import VALIDATION_FILE, print_and_write
 from motionlab.evaluation.runner import Evaluation
 from motionlab.models.contract import is_trainable
 from motionlab.models.weights import read_state_dict
+from motionlab.run_state import choice, sweep_subdir
 from motionlab.training.build import build
 from motionlab.training.campaign import Job
 from motionlab.training.checkpoints import AtomicCheckpointIO, check_checkpoint
@@ -208,17 +209,15 @@ def record_folder(cfg: DictConfig, results: dict[str, Any]) -> Path | None:
     (``residual_sup_ma/10k_bf16/seed1``; a baseline: its row)."""
     if not cfg.get("record"):
         return None
-    from hydra.core.hydra_config import HydraConfig
-
-    hydra_cfg = HydraConfig.get()
     first = started_as(cfg)  # a resumed run is recorded as the run it continues
-    if hydra_cfg.mode is not None and hydra_cfg.mode.name == "MULTIRUN":
-        name = str(hydra_cfg.sweep.subdir)
+    subdir = sweep_subdir()
+    if subdir is not None:
+        name = subdir
     elif first is not None and first.sweep_job is not None:
         name = first.sweep_job
     else:
         trained_on = results.get("trained_on", "all")
-        experiment = first.experiment if first else hydra_cfg.runtime.choices.get("experiment")
+        experiment = first.experiment if first else choice("experiment")
         step = int(results.get("step") or 0)
         name = Job(
             experiment or "run",

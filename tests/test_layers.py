@@ -16,6 +16,7 @@ PACKAGE = REPO / "motionlab"
 #: from its own room only. Top-level modules not listed are the ``python -m`` commands.
 LAYERS = {
     "errors": 0,
+    "run_state": 0,
     "reference": 0,
     "data": 1,
     "models": 2,
@@ -111,6 +112,31 @@ def test_commands_are_few_and_the_rest_lives_in_packages():
     assert len(modules) <= 9, modules
     for command in commands:
         assert 'if __name__ == "__main__":' in (PACKAGE / f"{command}.py").read_text(), command
+
+
+#: The one module that reads Hydra's run state (``HydraConfig``).
+RUN_STATE = "motionlab.run_state"
+HYDRA_CONFIG = "hydra.core.hydra_config"
+
+
+def reads_hydra_config(path: Path) -> bool:
+    """Whether ``path`` imports Hydra's run-state singleton, ``HydraConfig``, or the module
+    that defines it (at the top or inside a function)."""
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            names = [node.module, *(f"{node.module}.{alias.name}" for alias in node.names)]
+        elif isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        else:
+            continue
+        if any(n.startswith(HYDRA_CONFIG) or n.endswith(".HydraConfig") for n in names):
+            return True
+    return False
+
+
+def test_hydras_run_state_is_read_in_run_state_only():
+    readers = [module_name(p) for p in sorted(PACKAGE.rglob("*.py")) if reads_hydra_config(p)]
+    assert readers == [RUN_STATE], f"read HydraConfig through {RUN_STATE} instead: {readers}"
 
 
 def test_the_layer_test_catches_an_arrow_up(tmp_path, monkeypatch):

@@ -11,6 +11,7 @@ from typing import Any
 
 from motionlab.data import DataError
 from motionlab.errors import ConfigError
+from motionlab.run_state import output_dir
 
 
 def friendly_errors(task: Callable[..., Any]) -> Callable[..., Any]:
@@ -32,11 +33,8 @@ def friendly_errors(task: Callable[..., Any]) -> Callable[..., Any]:
 def remove_empty_run_folder() -> None:
     """Take back the folder Hydra made for this command when nothing but Hydra's own files
     and logs is in it (and its date folder, if that is left empty)."""
-    try:
-        from hydra.core.hydra_config import HydraConfig
-
-        folder = Path(HydraConfig.get().runtime.output_dir)
-    except (ImportError, ValueError):
+    folder = output_dir()
+    if folder is None:
         return
     if not folder.is_dir() or folder == Path.cwd() or folder in Path.cwd().parents:
         return

@@ -14,12 +14,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from hydra.core.hydra_config import HydraConfig
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf, open_dict
 
 from motionlab.config.friendly import remove_empty_run_folder
 from motionlab.errors import ConfigError
+from motionlab.run_state import task_overrides
 
 #: Keys a resume may change: how long and where it runs, not what it trains.
 RESUMABLE = (
@@ -61,7 +61,7 @@ def resumed(cfg: DictConfig) -> DictConfig:
         return cfg
     saved = OmegaConf.load(run / ".hydra" / "config.yaml")
     typed = []  # the resumable keys this command line sets: only these change
-    for override in _task_overrides():
+    for override in task_overrides():
         key = override.split("=", 1)[0].lstrip("+~")
         if key in RESUMABLE:
             typed.append(key)
@@ -80,13 +80,6 @@ def resumed(cfg: DictConfig) -> DictConfig:
         saved.paths.run_dir = str(run)
     remove_empty_run_folder()  # this command's own folder: the run goes on in ``run``
     return saved
-
-
-def _task_overrides() -> list[str]:
-    try:
-        return list(HydraConfig.get().overrides.task)
-    except ValueError:  # not inside a Hydra app: nothing typed on a command line
-        return []
 
 
 def _value(cfg: DictConfig, key: str) -> object:

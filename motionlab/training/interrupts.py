@@ -29,6 +29,8 @@ from typing import Any
 import lightning as L
 import torch
 
+from motionlab.run_state import task_overrides
+
 #: A cluster's notices that a job is about to be stopped (absent on Windows).
 PREEMPTION: tuple[signal.Signals, ...] = tuple(
     getattr(signal, name) for name in ("SIGUSR1", "SIGUSR2") if hasattr(signal, name)
@@ -144,22 +146,9 @@ def _agreed_signal(trainer: L.Trainer, pending: int | None) -> int:
 def resume_command(checkpoint: Path) -> str:
     """``python -m motionlab.train ckpt_path=<checkpoint>`` and this run's own
     command-line overrides (but an earlier ``ckpt_path``), quoted for a POSIX shell."""
-    overrides = [o for o in _command_line_overrides() if _key(o) != "ckpt_path"]
+    overrides = [o for o in task_overrides() if _key(o) != "ckpt_path"]
     words = ["python", "-m", "motionlab.train", f"ckpt_path={checkpoint.absolute()}", *overrides]
     return shlex.join(words)
-
-
-def _command_line_overrides() -> list[str]:
-    """The overrides the running Hydra app was given; none when there is no Hydra app (a
-    library call of ``train``)."""
-    try:
-        from hydra.core.hydra_config import HydraConfig
-
-        if not HydraConfig.initialized():
-            return []
-        return [str(o) for o in HydraConfig.get().overrides.task]
-    except (ImportError, ValueError, AttributeError):
-        return []
 
 
 def _key(override: str) -> str:

@@ -16,6 +16,7 @@ from typing import Any
 
 import torch
 
+from motionlab.run_state import sweep_subdir, task_overrides
 from motionlab.training.precision import cpu_model
 from motionlab.training.segments import total_wall_s
 
@@ -43,28 +44,13 @@ def git_commit(folder: Path = REPO) -> dict[str, Any]:
     return {"commit": commit, "dirty": None if dirty is None else bool(dirty)}
 
 
-def hydra_overrides() -> list[str]:
-    """The job's own overrides (a sweep job's included), or [] outside a Hydra app."""
-    try:
-        from hydra.core.hydra_config import HydraConfig
-
-        return list(HydraConfig.get().overrides.task)
-    except (ImportError, ValueError):
-        return []
-
-
 def sweep_job() -> dict[str, str]:
     """For a job of a multirun: the command that launched the sweep and the job's folder
     in it (re-running the command resumes or skips the job by that name)."""
-    try:
-        from hydra.core.hydra_config import HydraConfig
-
-        hydra_cfg = HydraConfig.get()
-    except (ImportError, ValueError):
+    subdir = sweep_subdir()
+    if subdir is None:
         return {}
-    if hydra_cfg.mode is None or hydra_cfg.mode.name != "MULTIRUN":
-        return {}
-    job = {"job": str(hydra_cfg.sweep.subdir)}
+    job = {"job": subdir}
     if Path(sys.argv[0]).stem == "train":  # in the launching process (not a launcher worker)
         job["sweep_command"] = _command(sys.argv[1:])
     return job
@@ -106,8 +92,8 @@ def provenance(
         wall_s = total_wall_s(segments)
     return {
         **code,
-        "command": _command(hydra_overrides()),
-        "overrides": hydra_overrides(),
+        "command": _command(task_overrides()),
+        "overrides": task_overrides(),
         **sweep_job(),
         "device": describe_device(device),
         "precision": precision,

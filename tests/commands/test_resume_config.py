@@ -30,7 +30,7 @@ def saved_run(tmp_path: Path) -> Path:
 def test_resumable_keys_not_typed_keep_the_runs_values(tmp_path: Path, monkeypatch) -> None:
     """The command line's defaults (allow_missing false, ...) never replace the run's."""
     run = saved_run(tmp_path)
-    monkeypatch.setattr(resume, "_task_overrides", lambda: [f"ckpt_path={run}"])
+    monkeypatch.setattr(resume, "task_overrides", lambda: [f"ckpt_path={run}"])
     cfg = resume.resumed(compose_config("train", f"ckpt_path={run}"))
     assert cfg.data.allow_missing is True
     assert cfg.trainer.log_every_n_steps == 7 and cfg.trainer.max_steps == 50
@@ -40,7 +40,7 @@ def test_resumable_keys_not_typed_keep_the_runs_values(tmp_path: Path, monkeypat
 @pytest.mark.parametrize("typed", ["trainer.max_steps=90", "data.allow_missing=false"])
 def test_a_typed_resumable_key_changes(tmp_path: Path, monkeypatch, typed: str) -> None:
     run = saved_run(tmp_path)
-    monkeypatch.setattr(resume, "_task_overrides", lambda: [f"ckpt_path={run}", typed])
+    monkeypatch.setattr(resume, "task_overrides", lambda: [f"ckpt_path={run}", typed])
     cfg = resume.resumed(compose_config("train", f"ckpt_path={run}", typed))
     key, value = typed.split("=")
     assert str(OmegaConf.select(cfg, key)).lower() == value

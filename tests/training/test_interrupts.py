@@ -106,7 +106,7 @@ def test_the_resume_command_repeats_the_runs_overrides_but_its_checkpoint(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
     given = ["data=synthetic", "ckpt_path=old.ckpt", "model.decoder_sizes=[8,6]", "seed=3"]
-    monkeypatch.setattr(interrupts, "_command_line_overrides", lambda: given)
+    monkeypatch.setattr(interrupts, "task_overrides", lambda: given)
     command = resume_command(tmp_path / "last.ckpt")
     assert shlex.split(command) == [
         "python",
