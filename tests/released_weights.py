@@ -20,7 +20,7 @@ from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import NUM_COLUMNS
 from motionlab.data.normalization import Normalization
 from motionlab.evaluation.runner import evaluate_model
-from motionlab.models.contract import build_forecaster
+from motionlab.training.forecaster_config import build_forecaster
 
 REPO = Path(__file__).resolve().parents[1]
 CHECKPOINTS = Path(

@@ -139,6 +139,32 @@ def test_hydras_run_state_is_read_in_run_state_only():
     assert readers == [RUN_STATE], f"read HydraConfig through {RUN_STATE} instead: {readers}"
 
 
+#: What the models package is free of: a forecaster is a plain ``nn.Module``, built from
+#: a config by the training layer (``motionlab.training.forecaster_config``).
+NOT_IN_MODELS = ("hydra", "omegaconf", "lightning")
+
+
+def top_level_imports(path: Path) -> set[str]:
+    """The top-level package of every absolute import in ``path`` (``hydra`` of
+    ``from hydra.utils import instantiate``), at the top or inside a function."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            found.add(node.module.split(".")[0])
+        elif isinstance(node, ast.Import):
+            found.update(alias.name.split(".")[0] for alias in node.names)
+    return found
+
+
+def test_the_models_package_holds_no_hydra_omegaconf_or_lightning():
+    wrong = [
+        f"{module_name(p)} imports {name}"
+        for p in sorted((PACKAGE / "models").rglob("*.py"))
+        for name in sorted(top_level_imports(p) & set(NOT_IN_MODELS))
+    ]
+    assert not wrong, "\n".join(wrong)
+
+
 def test_the_layer_test_catches_an_arrow_up(tmp_path, monkeypatch):
     """The rule is not vacuous: a data module importing training is reported."""
     fake = tmp_path / "motionlab" / "data"

@@ -11,8 +11,9 @@ from omegaconf import DictConfig, OmegaConf
 from torch import nn
 
 from motionlab.data import MotionData
-from motionlab.models.contract import build_forecaster, model_name
+from motionlab.models.contract import model_name
 from motionlab.training.checkpoints import load_checkpoint
+from motionlab.training.forecaster_config import build_forecaster
 
 
 @dataclass

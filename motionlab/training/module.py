@@ -13,7 +13,8 @@ from motionlab.data.windows import SOURCE_FRAMES
 from motionlab.drawing.poses import skeleton_strip
 from motionlab.evaluation.forecast import protocol_forecaster, window_positions
 from motionlab.evaluation.scoring import REPORT_MS, evaluate_windows, pick_ms
-from motionlab.models.contract import build_forecaster, model_loss, space_of
+from motionlab.models.contract import model_loss, space_of
+from motionlab.training.forecaster_config import build_forecaster
 
 
 class MotionForecaster(L.LightningModule):

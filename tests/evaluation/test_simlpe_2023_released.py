@@ -25,8 +25,8 @@ from omegaconf import OmegaConf
 from released_weights import REPO, released_weights, s5_positions
 
 from motionlab.evaluation.runner import evaluate_model
-from motionlab.models.contract import build_forecaster
 from motionlab.models.simlpe import SiMLPe
+from motionlab.training.forecaster_config import build_forecaster
 
 pytestmark = pytest.mark.real_data
 

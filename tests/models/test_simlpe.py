@@ -10,9 +10,9 @@ import pytest
 import torch
 
 from motionlab.errors import ConfigError
-from motionlab.models.contract import build_forecaster
 from motionlab.models.simlpe import SiMLPe, dct_matrix
 from motionlab.models.weights import load_weights
+from motionlab.training.forecaster_config import build_forecaster
 
 TARGET = "motionlab.models.simlpe.SiMLPe"
 

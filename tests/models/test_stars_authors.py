@@ -22,8 +22,8 @@ import pytest
 import torch
 
 from motionlab.errors import ConfigError
-from motionlab.models.contract import build_forecaster
 from motionlab.models.stars import STARS
+from motionlab.training.forecaster_config import build_forecaster
 
 FIXTURE = torch.load(Path(__file__).parent / "data" / "stars_authors_forward.pt", weights_only=True)
 #: Released weights: below MOTIONLAB_CHECKPOINTS, else the shared folder beside the checkout.

@@ -16,8 +16,8 @@ import torch
 from omegaconf import OmegaConf
 
 from motionlab.errors import ConfigError
-from motionlab.models.contract import build_forecaster
 from motionlab.models.stsgcn import ANGLE_COLUMNS, STSGCN, STSGCNAngles
+from motionlab.training.forecaster_config import build_forecaster
 
 REPO = Path(__file__).resolve().parents[2]
 FIXTURE = torch.load(

@@ -12,8 +12,8 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
-from motionlab.models.contract import build_forecaster
 from motionlab.models.simlpe import SiMLPe, tcl_forecaster
+from motionlab.training.forecaster_config import build_forecaster
 
 FIXTURE = torch.load(Path(__file__).parent / "data" / "tcl_authors_forward.pt", weights_only=True)
 PRESET = Path(__file__).parents[2] / "conf" / "model" / "tcl_simlpe.yaml"

@@ -13,7 +13,7 @@ import pytest
 import torch
 
 from motionlab.errors import ConfigError
-from motionlab.models.contract import build_forecaster
+from motionlab.training.forecaster_config import build_forecaster
 
 QUICK = [
     "data=synthetic",
