@@ -1,17 +1,18 @@
 """Skeletons drawn from joint positions: a strip of poses and an animation (training logs
-the strip to TensorBoard; visualize and predict write both as files)."""
+the strip to TensorBoard; visualize and predict write both as files).
+
+Drawn on :class:`matplotlib.figure.Figure` objects, not pyplot: writing a file needs no
+backend, so importing this module leaves the user's matplotlib backend as it was.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")  # files only; no display needed
-import matplotlib.pyplot as plt  # noqa: E402
-
-from motionlab.data.h36m import FRAME_MS  # noqa: E402
-from motionlab.data.skeleton import PARENTS  # noqa: E402
+from motionlab.data.h36m import FRAME_MS
+from motionlab.data.skeleton import PARENTS
 
 GROUND_TRUTH_COLOUR = "#9a9a9a"
 OBSERVED_COLOUR = "#303030"
@@ -56,7 +57,7 @@ def skeleton_strip(
     title: str = "",
     observed_shown: int = 3,
     predicted_shown: int = 8,
-):
+) -> Figure:
     """A matplotlib Figure: the last observed poses, then ground truth (grey) under the
     prediction (colour) at evenly spaced future frames. Arrays are (T, 32, 3) in mm."""
     future = len(predicted)
@@ -68,7 +69,7 @@ def skeleton_strip(
     )
     seen = list(range(len(observed) - 1, -1, -5))[:observed_shown][::-1]
     panels = len(seen) + len(picks)
-    figure = plt.figure(figsize=(1.9 * panels, 2.9))
+    figure = Figure(figsize=(1.9 * panels, 2.9))
     for k, frame in enumerate(seen):
         axis = figure.add_subplot(1, panels, k + 1, projection="3d")
         _draw_skeleton(axis, observed[frame], OBSERVED_COLOUR)
@@ -91,7 +92,6 @@ def save_strip(path: str | Path, *args, **kwargs) -> Path:
     figure = skeleton_strip(*args, **kwargs)
     path = Path(path)
     figure.savefig(path, dpi=110)
-    plt.close(figure)
     return path
 
 
@@ -102,7 +102,7 @@ def save_animation(path: str | Path, observed, truth, predicted, title: str = ""
     """
     from matplotlib.animation import FuncAnimation, PillowWriter
 
-    figure = plt.figure(figsize=(3.6, 3.8))
+    figure = Figure(figsize=(3.6, 3.8))
     axis = figure.add_subplot(1, 1, 1, projection="3d")
     frames = len(observed) + len(predicted)
 
@@ -122,5 +122,4 @@ def save_animation(path: str | Path, observed, truth, predicted, title: str = ""
     animation = FuncAnimation(figure, draw, frames=frames, interval=1000 / 25, blit=False)
     path = Path(path)
     animation.save(path, writer=PillowWriter(fps=25))
-    plt.close(figure)
     return path

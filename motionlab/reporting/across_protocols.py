@@ -285,19 +285,16 @@ def _protocol_order(name: str) -> tuple[int, str]:
 
 def plot_protocol_averages(average: dict, path: Path) -> Path | None:
     """Average Euler error vs time, one panel per protocol, interval bands per row."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib import colormaps
+    from matplotlib.figure import Figure
 
     protocols = sorted({p for p, m, _ in average if m == "euler"}, key=_protocol_order)
     if not protocols:
         return None
     rows = sorted({r for p, m, r in average if m == "euler"})
-    palette = plt.get_cmap("tab20" if len(rows) > 10 else "tab10")
-    figure, axes = plt.subplots(
-        1, len(protocols), figsize=(4.5 * len(protocols), 3.6), sharey=True, squeeze=False
-    )
+    palette = colormaps["tab20" if len(rows) > 10 else "tab10"]
+    figure = Figure(figsize=(4.5 * len(protocols), 3.6))
+    axes = figure.subplots(1, len(protocols), sharey=True, squeeze=False)
     for axis, protocol in zip(axes[0], protocols, strict=True):
         for k, row in enumerate(rows):
             if (protocol, "euler", row) not in average:
@@ -318,5 +315,4 @@ def plot_protocol_averages(average: dict, path: Path) -> Path | None:
     figure.suptitle("Error vs time per protocol (bands: 95% intervals)")
     figure.tight_layout(rect=(0, 0, 0.84, 1))
     figure.savefig(path, dpi=110, metadata={"Software": None})
-    plt.close(figure)
     return path

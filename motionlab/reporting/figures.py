@@ -1,16 +1,18 @@
-"""Figures: error-versus-time curves (the paper's Figure 3)."""
+"""Figures: error-versus-time curves (the paper's Figure 3).
+
+Drawn on :class:`matplotlib.figure.Figure` objects, not pyplot: writing a file needs no
+backend, so importing this module leaves the user's matplotlib backend as it was.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-import matplotlib
+from matplotlib import colormaps
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")  # files only; no display needed
-import matplotlib.pyplot as plt  # noqa: E402
-
-from motionlab.data.h36m import FRAME_MS  # noqa: E402
+from motionlab.data.h36m import FRAME_MS
 
 
 def plot_error_curves(
@@ -23,10 +25,9 @@ def plot_error_curves(
 
     Frame k of a forecast lies (k + 1) x 40 ms after the last observed frame.
     """
-    figure, axes = plt.subplots(
-        1, len(actions), figsize=(4 * len(actions), 3.4), sharey=True, squeeze=False
-    )
-    palette = plt.get_cmap("tab20" if len(curves) > 10 else "tab10")
+    figure = Figure(figsize=(4 * len(actions), 3.4))
+    axes = figure.subplots(1, len(actions), sharey=True, squeeze=False)
+    palette = colormaps["tab20" if len(curves) > 10 else "tab10"]
     colours = {row: palette(i % palette.N) for i, row in enumerate(curves)}  # same in every panel
     for axis, action in zip(axes[0], actions, strict=True):
         drawn = 0
@@ -64,7 +65,6 @@ def plot_error_curves(
     figure.tight_layout(rect=(0, 0.12 if handles else 0, 1, 1))
     path = Path(path)
     figure.savefig(path, dpi=120)
-    plt.close(figure)
     return path
 
 
@@ -73,9 +73,8 @@ def plot_training_curves(curves: dict[str, dict[int, dict[int, float]]], path: s
     rows = list(curves)
     columns = min(len(rows), 4)
     lines = -(-len(rows) // columns)
-    figure, axes = plt.subplots(
-        lines, columns, figsize=(3.2 * columns, 2.6 * lines), squeeze=False, sharey=True
-    )
+    figure = Figure(figsize=(3.2 * columns, 2.6 * lines))
+    axes = figure.subplots(lines, columns, squeeze=False, sharey=True)
     for axis, row in zip(axes.flat, rows, strict=False):
         for ms, by_step in sorted(curves[row].items()):
             steps = sorted(by_step)
@@ -89,5 +88,4 @@ def plot_training_curves(curves: dict[str, dict[int, dict[int, float]]], path: s
     axes[0][0].legend(fontsize=7)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
-    plt.close(figure)
     return Path(path)
