@@ -135,12 +135,6 @@ def _fmt(cell: Cell | None, ms: int) -> str:
     return f"{cell.mean(ms):.2f}" + (f" ± {std:.2f}" if std is not None else "")
 
 
-def build_report(runs: list[Results]) -> tuple[str, list[list[str]]]:
-    """The markdown report and the CSV rows (long format)."""
-    runs, base = labelled(runs)
-    return _tables(gather(runs), len(runs), base)
-
-
 #: Differences from a published cell larger than this are listed with their likely causes.
 NOTABLE = 0.05
 PAPER_STEPS = 100_000

@@ -11,10 +11,9 @@ from conftest import TINY_SWEEP
 from hydra import compose, initialize_config_dir
 
 from hydra_plugins.motionlab_table_sweeper.table_sweeper import table_jobs
-from motionlab.evaluation.schema import Results, read_results
 from motionlab.reference import PAPER_MS, published, table_layout
 from motionlab.reporting.markdown import markdown_table
-from motionlab.reporting.paper import build_report, differences_section, write_report
+from motionlab.reporting.paper import write_report
 from motionlab.train import train
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
@@ -102,6 +101,21 @@ def test_seeds_multiply_trained_rows_only() -> None:
     assert len(walking) == 6 + 3 + 3
 
 
+def report_of(folder: Path, *runs: dict) -> str:
+    """report.md as ``python -m motionlab.report folder`` writes it of ``runs`` (each a
+    results file's content)."""
+    for k, run in enumerate(runs):
+        (folder / str(k)).mkdir(parents=True)
+        (folder / str(k) / "results.json").write_text(json.dumps(run))
+    write_report(folder)
+    return (folder / "report.md").read_text()
+
+
+def section(report: str, heading: str) -> list[str]:
+    """The lines of the report's section whose heading begins with ``heading``."""
+    return report.split(f"\n## {heading}", 1)[1].split("\n## ", 1)[0].splitlines()[1:]
+
+
 def fake_results(folder: Path, row: str, trained_on: str, values: dict[str, float], seed=0):
     folder.mkdir(parents=True)
     results = {
@@ -126,12 +140,14 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     fake_results(tmp_path / "2", "Residual (SA)", "walking", {"walking": 0.50})
     fake_results(tmp_path / "3", "Residual (SA)", "eating", {"eating": 0.60, "walking": 9.0})
     fake_results(tmp_path / "4", "my study", "walking", {"walking": 0.45})
-    markdown, rows = build_report(
-        [read_results(p) for p in sorted(tmp_path.glob("[0-4]/results.json"))]
-    )
+    write_report(tmp_path)  # what python -m motionlab.report writes: report.md and .csv
+    markdown = (tmp_path / "report.md").read_text()
+    with (tmp_path / "report.csv").open(newline="") as handle:
+        rows = list(csv.reader(handle))
+    tables = markdown.split("\n## Cells more than")[0]  # Table 1 and Table 2
     # a row of our own shows in the tables it has numbers for, and only there
-    assert "| my study | 0.45 |" in markdown.split("## Table 1 — walking")[1].split("##")[0]
-    assert "my study" not in markdown.split("## Table 1 — eating")[1]  # nor Table 2's
+    assert "| my study | 0.45 |" in tables.split("## Table 1 — walking")[1].split("##")[0]
+    assert "my study" not in tables.split("## Table 1 — eating")[1]  # nor Table 2's
     walking = markdown.split("## Table 1 — walking")[1].split("##")[0]
     paper = published()[("Residual sup. (MA)", "walking")]
     line = next(x for x in walking.splitlines() if x.startswith("| Residual sup. (MA) |"))
@@ -158,26 +174,28 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     assert float(table[("Residual (SA)", "eating", "80")][4]) == pytest.approx(0.60)
 
 
-def test_far_cells_name_the_papers_own_zero_velocity_when_it_is_off_the_same_way() -> None:
+def test_far_cells_name_the_papers_own_zero_velocity_when_it_is_off_the_same_way(
+    tmp_path: Path,
+) -> None:
     """A trained cell far from the paper shares its cause with the paper's zero-velocity
     cell for that action and horizon only where that cell is off too, and the same way."""
     paper = published()
 
-    def run(row: str, shift: dict[str, float]) -> Results:
+    def run(row: str, shift: dict[str, float]) -> dict:
         actions = {
             a: {str(ms): paper[(row, a)][ms] + d for ms in PAPER_MS} for a, d in shift.items()
         }
         fields = {"row": row, "trained_on": "all", "step": 100, "actions": actions}
-        return Results.from_dict({"model": "m", "ms": list(PAPER_MS), **fields})
+        return {"model": "m", "ms": list(PAPER_MS), **fields}
 
     # sitting: the printed zero-velocity is 0.3 above ours; posing: printed exactly
     zero = run("Zero-velocity", {"sitting": -0.3, "posing": 0.0})
     trained = run("Residual sup. (MA)", {"sitting": -0.2, "posing": -0.1})
 
-    def far_cells(*runs: Results) -> list[str]:
-        return differences_section(list(runs), build_report(list(runs))[1])
+    def far_cells(folder: str, *runs: dict) -> list[str]:
+        return section(report_of(tmp_path / folder, *runs), "Cells more than")
 
-    far = far_cells(zero, trained)
+    far = far_cells("near", zero, trained)
     sitting = next(x for x in far if "Residual sup. (MA), sitting" in x)
     assert "own zero-velocity cell is off the same way: 80 ms -0.30" in sitting
     assert "400 ms -0.30" in sitting
@@ -186,7 +204,7 @@ def test_far_cells_name_the_papers_own_zero_velocity_when_it_is_off_the_same_way
     summary = next(x for x in far if x.startswith("Table 2's trained cells"))
     assert "median 0.10 from the paper's (4 cells); where it is not, 0.20 (4 cells)" in summary
     # off the other way: not the same cause
-    far = far_cells(zero, run("Residual sup. (MA)", {"sitting": 0.2}))
+    far = far_cells("other_way", zero, run("Residual sup. (MA)", {"sitting": 0.2}))
     assert "zero-velocity" not in next(x for x in far if "(MA), sitting" in x)
 
 
@@ -263,27 +281,27 @@ def test_a_record_is_completed_job_by_job(tmp_path: Path, command, tiny_table) -
     assert len(list((tmp_path / "sweep").rglob("results.json"))) == launched_before == 2
 
 
-def test_absent_training_recordings_are_counted_for_the_actions_they_belong_to() -> None:
+def test_absent_training_recordings_are_counted_for_the_actions_they_belong_to(
+    tmp_path: Path,
+) -> None:
     """One single-action run lacks two of its recordings, another none: only the first's
     far cells name them."""
     paper = published()
 
-    def run(action: str, missing: list[str]) -> Results:
+    def run(action: str, missing: list[str]) -> dict:
         values = {str(ms): paper[("Residual (SA)", action)][ms] + 0.3 for ms in PAPER_MS}
-        return Results.from_dict(
-            {
-                "model": "m",
-                "ms": list(PAPER_MS),
-                "row": "Residual (SA)",
-                "trained_on": action,
-                "step": 100,
-                "actions": {action: values},
-                "missing_recordings": missing,
-            }
-        )
+        return {
+            "model": "m",
+            "ms": list(PAPER_MS),
+            "row": "Residual (SA)",
+            "trained_on": action,
+            "step": 100,
+            "actions": {action: values},
+            "missing_recordings": missing,
+        }
 
     runs = [run("smoking", ["S7/smoking_1.txt", "S9/smoking_2.txt"]), run("eating", [])]
-    far = differences_section(runs, build_report(runs)[1])
+    far = section(report_of(tmp_path, *runs), "Cells more than")
     assert "trained without 2 absent training recordings" in next(x for x in far if "smoking" in x)
     assert "absent" not in next(x for x in far if "Residual (SA), eating" in x)
 
