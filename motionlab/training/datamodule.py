@@ -183,13 +183,16 @@ class MotionDataModule(L.LightningDataModule):
             time_reversal=self.time_reversal,
         )
 
-    def val_dataloader(self) -> DataLoader:
+    def validation_batches(self) -> list[dict[str, Any]]:
+        """One batch per evaluable action: its 8 official windows, observed + eval_frames
+        future, standardised."""
         data = self.load()
-        # one batch per evaluable action: its 8 windows, observed + eval_frames future; under
-        # data-parallel training every process scores every action (trainer.
-        # use_distributed_sampler is false), so each holds the whole protocol's numbers
-        items: list[dict[str, Any]] = [
+        return [
             {"action": a, "windows": torch.from_numpy(data.test_windows(a, self.eval_frames))}
             for a in data.evaluable_actions
         ]
-        return DataLoader(items, batch_size=None, shuffle=False)
+
+    def val_dataloader(self) -> DataLoader:
+        # under data-parallel training every process scores every action (trainer.
+        # use_distributed_sampler is false), so each holds the whole protocol's numbers
+        return DataLoader(self.validation_batches(), batch_size=None, shuffle=False)

@@ -17,6 +17,23 @@ from motionlab.models.contract import model_loss, space_of
 from motionlab.training.forecaster_config import build_forecaster
 
 
+def validation_metrics(errors: dict[str, dict[str, torch.Tensor]]) -> dict[str, float]:
+    """The scalars an evaluation on the protocol logs, from {metric: {action: per-frame
+    error}}: ``val/<action>/<ms>ms`` and ``val/average/<ms>ms`` for the Euler-angle error,
+    ``val_<metric>/...`` for the others (``val_mm``, ``val_mpjpe``)."""
+    metrics = {}
+    for metric, curves in errors.items():
+        prefix = "val" if metric == "euler" else f"val_{metric}"
+        picked = {a: pick_ms(curve) for a, curve in curves.items()}
+        for action, values in picked.items():
+            metrics.update({f"{prefix}/{action}/{ms}ms": v for ms, v in values.items()})
+        for ms in REPORT_MS:
+            values = [p[ms] for p in picked.values() if ms in p]
+            if values:
+                metrics[f"{prefix}/average/{ms}ms"] = sum(values) / len(values)
+    return metrics
+
+
 class MotionForecaster(L.LightningModule):
     """Trains any forecaster (:mod:`motionlab.models.contract`) on the training windows,
     in the space it declares; scores it with the official protocol.
@@ -87,10 +104,17 @@ class MotionForecaster(L.LightningModule):
             self.clip_gradients(optimizer, gradient_clip_val, gradient_clip_algorithm)
         self.log("train/grad_norm", norm, on_step=True, on_epoch=False)
 
-    def validation_step(self, batch: dict[str, Any], batch_idx: int) -> None:
-        """One action's 8 official windows, always forecast from the model's own output."""
+    def protocol_errors(
+        self, action: str, windows: torch.Tensor
+    ) -> dict[str, dict[str, torch.Tensor]]:
+        """One action's official windows scored, always forecast from the model's own
+        output: {metric: {action: per-frame error}}."""
         forecast = protocol_forecaster(self.model, self.normalization)
-        curves = evaluate_windows(forecast, {batch["action"]: batch["windows"]}, self.normalization)
+        return evaluate_windows(forecast, {action: windows}, self.normalization)
+
+    def validation_step(self, batch: dict[str, Any], batch_idx: int) -> None:
+        """One action's 8 official windows (:meth:`protocol_errors`)."""
+        curves = self.protocol_errors(batch["action"], batch["windows"])
         for metric, per_action in curves.items():
             self._val_errors.setdefault(metric, {}).update(per_action)
         if batch_idx == 0 and self.hparams.log_strip:
@@ -99,16 +123,7 @@ class MotionForecaster(L.LightningModule):
 
     def on_validation_epoch_end(self) -> None:
         """Log every action x horizon and the averages: val/... (Euler), val_mm/... (3D)."""
-        metrics = {}
-        for metric, curves in self._val_errors.items():
-            prefix = "val" if metric == "euler" else f"val_{metric}"
-            picked = {a: pick_ms(curve) for a, curve in curves.items()}
-            for action, values in picked.items():
-                metrics.update({f"{prefix}/{action}/{ms}ms": v for ms, v in values.items()})
-            for ms in REPORT_MS:
-                values = [p[ms] for p in picked.values() if ms in p]
-                if values:
-                    metrics[f"{prefix}/average/{ms}ms"] = sum(values) / len(values)
+        metrics = validation_metrics(self._val_errors)
         if metrics:
             self.log_dict(metrics, on_step=False, on_epoch=True)
         if "val/average/400ms" in metrics:
