@@ -30,3 +30,4 @@ num_workers: 0        # window sampling is cheap next to the GRU; workers rarely
 ckpt_path: null       # a checkpoint to resume from exactly (step, learning rate, optimiser)
 select: auto          # the checkpoint results.json scores: auto (s11 when subject 11 is held out, else last), last, s11, test (an oracle)
 record: null          # a folder that also keeps this job's results under its job name (results/)
+early_eval_step: 100  # one srnn8 evaluation this early, printed as a line, long before the first validation; null: none

@@ -19,3 +19,7 @@ interrupts:
 curves:
   _target_: motionlab.training.validation_log.ValidationCurves
   dirpath: ${paths.run_dir}
+# one evaluation at step early_eval_step (train.yaml): a line and TensorBoard's val/ curves
+early_eval:
+  _target_: motionlab.training.early_eval.EarlyEvaluation
+  step: ${early_eval_step}

@@ -47,6 +47,11 @@ TRAIN_RULES: list[Rule] = [
     ("optim.lr", _positive_number, "a positive number, e.g. optim.lr=0.005"),
     ("trainer.max_steps", _positive_whole, "a positive whole number of steps, e.g. 10000"),
     ("trainer.val_check_interval", _positive_whole, "a positive whole number of steps"),
+    (
+        "early_eval_step",
+        lambda v: v is None or _positive_whole(v),
+        "a positive whole number of steps, or null for no early evaluation",
+    ),
     ("trainer.precision", lambda v: str(v) in PRECISIONS, "one of " + ", ".join(PRECISIONS)),
     (
         "trainer.gradient_clip_val",

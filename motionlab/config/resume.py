@@ -36,6 +36,7 @@ RESUMABLE = (
     "data.cache_dir",
     "data.allow_missing",
     "record",
+    "early_eval_step",
 )
 
 
