@@ -294,7 +294,41 @@ def differences_section(runs: list[Results], compared: list[Comparison]) -> list
             for ms, diff, _ in cells
         )
         lines.append(f"- {table}, {row}, {action}: {shown} ({reason})")
-    return [*lines, "", *_zero_velocity_agreement(compared, evidence.zero_velocity_off)]
+    return [
+        *lines,
+        "",
+        *_against_seeds(far, spreads),
+        *_zero_velocity_agreement(compared, evidence.zero_velocity_off),
+    ]
+
+
+def _against_seeds(
+    far: dict[tuple[str, str, str], list[tuple[int, float, float]]],
+    spreads: dict[tuple[str, str, str, int], float],
+) -> list[str]:
+    """How many far cells of entries with several seeds lie within two seed standard
+    deviations of the paper (seed noise could explain them) and which; the others are
+    further from the paper than the seeds spread."""
+    seeded = [
+        (table, row, action, ms, diff)
+        for (table, row, action), cells in far.items()
+        for ms, diff, _ in cells
+        if (table, row, action, ms) in spreads
+    ]
+    if not seeded:
+        return []
+    within = [
+        f"{table} {row} {action} {ms} ms"
+        for table, row, action, ms, diff in seeded
+        if abs(diff) <= 2 * spreads[(table, row, action, ms)]
+    ]
+    return [
+        f"Of the {len(seeded)} far cells of entries with several seeds, {len(within)} lie "
+        "within two seed standard deviations of the paper, where the seeds' own spread "
+        f"could explain them: {', '.join(within) or 'none'}; the other "
+        f"{len(seeded) - len(within)} are further from the paper than the seeds spread.",
+        "",
+    ]
 
 
 def budget_section(compared: list[Comparison], base: dict[str, str]) -> list[str]:

@@ -142,6 +142,15 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     fake_results(tmp_path / "4", "my study", "walking", {"walking": 0.45})
     write_report(tmp_path)  # what python -m motionlab.report writes: report.md and .csv
     markdown = (tmp_path / "report.md").read_text()
+    # walking's two seeds: mean 0.35 + 0.01 per horizon, std 0.07; the paper's cells
+    # 0.28, 0.49, 0.72, 0.81: the first two far cells are within 2 std, the last two not
+    [seeds] = [x for x in markdown.splitlines() if x.startswith("Of the ")]
+    within = seeds.split("explain them: ")[1].split(";")[0]
+    assert (
+        "Table 1 Residual sup. (MA) walking 80 ms, Table 1 Residual sup. (MA) walking 160 ms"
+        in within
+    )
+    assert "walking 320 ms" not in within and "walking 400 ms" not in within
     with (tmp_path / "report.csv").open(newline="") as handle:
         rows = list(csv.reader(handle))
     tables = markdown.split("\n## Cells more than")[0]  # Table 1 and Table 2
@@ -157,8 +166,8 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
     assert "0.50" in sa and "9.00" not in sa  # an eating model does not count for walking
     erd = next(x for x in walking.splitlines() if x.startswith("| ERD |"))
     assert erd.count("—") == 8 and "0.93" in erd  # never run: ours and diff missing
-    table = {(c.row, c.action, c.ms): c for c in rows}
-    assert table[("Residual sup. (MA)", "walking", 80)].runs == 2
+    table = {(r[1], r[2], r[3]): r for r in rows[1:]}
+    assert table[("Residual sup. (MA)", "walking", "80")][6] == "2"
     # an average over 2 of the 15 actions sits beside the paper's mean of the same 2
     average = next(
         x
@@ -166,10 +175,12 @@ def test_report_tables_missing_cells_and_seeds(tmp_path: Path) -> None:
         if x.startswith("| Residual sup. (MA) (2 of 15 actions) |")
     )
     same_two = (paper[80] + published()[("Residual sup. (MA)", "eating")][80]) / 2
-    assert table[("Residual sup. (MA)", "average", 80)].paper == pytest.approx(same_two, abs=0.006)
+    assert float(table[("Residual sup. (MA)", "average", "80")][7]) == pytest.approx(
+        same_two, abs=0.006
+    )
     assert f"{(0.35 + 0.20) / 2 - same_two:+.2f}" in average
-    assert table[("Untied (MA)", "smoking", 400)].ours is None
-    assert table[("Residual (SA)", "eating", 80)].ours == pytest.approx(0.60)
+    assert table[("Untied (MA)", "smoking", "400")][4] == ""
+    assert float(table[("Residual (SA)", "eating", "80")][4]) == pytest.approx(0.60)
 
 
 def test_far_cells_name_the_papers_own_zero_velocity_when_it_is_off_the_same_way(
