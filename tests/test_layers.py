@@ -47,7 +47,10 @@ def imports_of(path: Path) -> set[str]:
     """Every ``motionlab`` module ``path`` imports, at the top or inside a function."""
     found = set()
     for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+        if isinstance(node, ast.ImportFrom) and node.module == "motionlab" and node.level == 0:
+            # ``from motionlab import training``: the room or module each name is
+            names = [f"motionlab.{alias.name}" for alias in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             names = [node.module]
         elif isinstance(node, ast.Import):
             names = [alias.name for alias in node.names]
@@ -172,3 +175,7 @@ def test_the_layer_test_catches_an_arrow_up(tmp_path, monkeypatch):
     (fake / "bad.py").write_text("from motionlab.training.module import MotionForecaster\n")
     assert imports_of(fake / "bad.py") == {"motionlab.training.module"}
     assert layer_of(room_of("motionlab.training.module")) > layer_of(room_of("motionlab.data.bad"))
+    # the same arrow written as ``from motionlab import training``
+    (fake / "worse.py").write_text("from motionlab import training\n")
+    assert imports_of(fake / "worse.py") == {"motionlab.training"}
+    assert room_of("motionlab.training") == "training"
