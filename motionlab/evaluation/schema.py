@@ -6,13 +6,13 @@ it, :class:`MetricScores` one metric's under it. The evaluator
 commands add what training knows and :func:`write_results` writes it, as
 ``results.json`` (:meth:`Results.to_json`, through :func:`compact_json`: the protocols,
 the first protocol's numbers repeated at the top level, then what training adds) and
-``results.csv`` (:func:`csv_rows`). A metric's keys are its name in the registry of
-:mod:`motionlab.evaluation.metrics` plus its suffix, so a new metric needs no change
-here. Reading
-(:func:`read_results`) also accepts the single-protocol layout (no ``protocols``: the
-official protocol's numbers at the top level, each window's errors at every predicted
-frame), converted in one place, :func:`_from_single_protocol`. A file that is not JSON,
-or JSON but not a results file, raises :class:`ResultsError`, one line naming the file.
+``results.csv`` (:func:`csv_rows`). A metric's keys are its key names plus the suffix the
+registry of :mod:`motionlab.evaluation.metrics` gives it, so a new metric needs no change
+here. Reading (:func:`read_results`) also accepts the single-protocol layout (no
+``protocols``: the official protocol's numbers at the top level, each window's errors at
+every predicted frame), converted in one place, :func:`_from_single_protocol`. A file that
+is not JSON, or JSON but not a results file, raises :class:`ResultsError`, one line naming
+the file.
 """
 
 from __future__ import annotations
@@ -32,18 +32,18 @@ from motionlab.evaluation.metrics import METRIC_REGISTRY, suffixes
 from motionlab.evaluation.portable import portable
 from motionlab.evaluation.scoring import frame_of_ms
 
-
-def repeated() -> tuple[str, ...]:
-    """What a file repeats at its top level from its first protocol, in this order: its
-    description, each metric's per-action and average errors, the intervals."""
-    per_metric = [f"{key}{suffix}" for suffix in suffixes().values() for key in SUMMARY_KEYS]
-    return ("protocol", *per_metric, "intervals")
-
-
 #: A metric's keys in a protocol (each + the metric's suffix), in the order written.
 METRIC_KEYS = ("actions", "average", "per_frame", "per_window")
 #: Of those, what the top level repeats from the first protocol (then ``per_frame``).
 SUMMARY_KEYS = ("actions", "average")
+
+
+def repeated() -> tuple[str, ...]:
+    """What a file repeats at its top level from its first protocol, in this order: its
+    description, each metric's per-action and average errors, the intervals (read from
+    the registry at each call, so a metric registered later is repeated too)."""
+    per_metric = [f"{key}{suffix}" for suffix in suffixes().values() for key in SUMMARY_KEYS]
+    return ("protocol", *per_metric, "intervals")
 
 
 class ResultsError(DataError):
