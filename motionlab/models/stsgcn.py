@@ -104,25 +104,10 @@ class GraphLayer(nn.Module):
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         skip = self.skip(x)
-        x = self.space_time(x)
+        x = torch.einsum("bctv,vts->bcsv", x, self.time_affinity)
+        x = torch.einsum("bctv,tvw->bctw", x, self.joint_affinity)
         x = self.dropout(self.norm(self.mix(x)))
         return self.activation(x + skip)
-
-    def space_time(self, x: torch.Tensor) -> torch.Tensor:
-        """The time product then the joint product, as one matrix product.
-
-        Frame t of joint v feeds frame s of joint v (``time_affinity[v, t, s]``), then at
-        frame s joint v feeds joint w (``joint_affinity[s, v, w]``): together one
-        (frames x joints)^2 operator, ``M[(t, v), (s, w)] = time[v, t, s] * joint[s, v,
-        w]``, applied to each (batch, channel) row as it lies in memory. The two products
-        in turn need a transposed copy of the activations each way and pass; this needs
-        none (about twice as fast on a CPU, forward and backward).
-        """
-        batch, channels, frames, joints = x.shape
-        operator = torch.einsum("vts,svw->tvsw", self.time_affinity, self.joint_affinity)
-        rows = x.reshape(batch * channels, frames * joints)
-        mixed = rows @ operator.reshape(frames * joints, frames * joints)
-        return mixed.reshape(batch, channels, frames, joints)
 
 
 class ExtrapolatorLayer(nn.Module):
