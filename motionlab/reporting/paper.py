@@ -177,17 +177,6 @@ def _number(value: float | None, digits: int) -> str:
     return "" if value is None else f"{value:.{digits}f}"
 
 
-def build_report(
-    runs: list[Results], base: dict[str, str] | None = None
-) -> tuple[str, list[Comparison]]:
-    """The paper's tables (markdown) and every cell of them, of ``runs``: entries already
-    labelled (:func:`motionlab.reporting.entries.labelled`) where ``base`` is given, else
-    labelled here."""
-    if base is None:
-        runs, base = labelled(runs)
-    return _tables(gather(runs), len(runs), base)
-
-
 #: Differences from a published cell larger than this are listed with their likely causes.
 NOTABLE = 0.05
 PAPER_STEPS = 100_000
@@ -551,7 +540,7 @@ def write_report(
     out.mkdir(parents=True, exist_ok=True)
     markdown_path = markdown_path or out / "report.md"
     cells = gather(runs)
-    markdown, compared = build_report(runs, base)
+    markdown, compared = _tables(cells, len(runs), base)
     figure = plot_error_curves(
         curves_by_row(cells),
         FIGURE_ACTIONS,
