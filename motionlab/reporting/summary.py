@@ -14,8 +14,8 @@ from collections import defaultdict
 from motionlab.data.h36m import ACTIONS
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
+from motionlab.precision_names import short
 from motionlab.reference import published, table_layout
-from motionlab.reporting.entries import SHORT
 from motionlab.reporting.markdown import markdown_table
 
 SUMMARY_MS = (80, 400)
@@ -116,7 +116,7 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
             [
                 label,
                 f"{steps:,}" if steps else "",
-                SHORT.get(precision, precision),
+                short(precision),
                 ", ".join(map(str, seeds)),
                 ", ".join(sorted({data_of(r) for r in group})),
                 *beside,

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from motionlab.training.precision import LONG, short
+from motionlab.precision_names import LONG, short
 from motionlab.training.segments import KEY as SEGMENTS_KEY
 
 #: The steps of a plan entry that names none (the record's budget).

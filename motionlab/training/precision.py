@@ -18,10 +18,6 @@ import torch
 AUTO = "auto"
 #: CPU flags (as Linux's /proc/cpuinfo names them) of native bf16 products, best first.
 BF16_CPU_FLAGS = ("amx_bf16", "avx512_bf16")
-#: The short form of a precision in a job's folder name (``10k_bf16``).
-SHORT = {"bf16-mixed": "bf16", "32-true": "fp32", "32": "fp32", "bf16-true": "bf16true"}
-#: A short form's precision as a run is given it.
-LONG = {"bf16": "bf16-mixed", "fp32": "32-true", "bf16true": "bf16-true"}
 
 
 @dataclass(frozen=True)
@@ -76,11 +72,6 @@ def resolve(requested: str, machine: Hardware) -> tuple[str, str]:
         "no bf16 support" if machine.device == "cuda" else "neither " + " nor ".join(BF16_CPU_FLAGS)
     )
     return "32-true", f"precision 32-true (auto): the {where} has {lacks}, so bf16 is emulated"
-
-
-def short(precision: str) -> str:
-    """``bf16`` / ``fp32``: the precision as a job's folder name carries it."""
-    return SHORT.get(str(precision), str(precision).replace("-", ""))
 
 
 def _read(path: Path) -> str:
