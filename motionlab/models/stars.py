@@ -70,6 +70,7 @@ from motionlab.data.skeleton import MOVING_JOINTS, PARENTS
 from motionlab.errors import ConfigError
 from motionlab.models.contract import Forecaster
 from motionlab.models.dct import dct_matrix
+from motionlab.models.space_time import separable_graph
 
 Version = Literal["long", "short"]
 VERSIONS: tuple[str, ...] = ("long", "short")
@@ -113,8 +114,9 @@ def coefficient_mask(coefficients: int, version: Version) -> torch.Tensor:
 
 
 class SpaceTimeGraph(nn.Module):
-    """One space-time-separable graph: a (K x K) coefficient mixing per joint, then a
-    (J x J) joint mixing per coefficient, each optionally masked by a fixed prior."""
+    """One space-time-separable graph (:func:`separable_graph`) over DCT coefficients: a
+    (K x K) coefficient mixing per joint, then a (J x J) joint mixing per coefficient, each
+    optionally masked by a fixed prior. STARS shares one between several layers."""
 
     def __init__(self, coefficients: int, joints: int, masks: bool, version: Version) -> None:
         super().__init__()
@@ -136,8 +138,7 @@ class SpaceTimeGraph(nn.Module):
         time_mix, joint_mix = self.time_mix, self.joint_mix
         if self.masked:
             time_mix, joint_mix = time_mix * self.time_mask, joint_mix * self.joint_mask
-        x = torch.einsum("bckj,jkl->bclj", x, time_mix)
-        return torch.einsum("bckj,kji->bcki", x, joint_mix)
+        return separable_graph(x, time_mix, joint_mix)
 
 
 class GraphLayer(nn.Module):

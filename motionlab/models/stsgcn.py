@@ -62,6 +62,7 @@ from torch import nn
 from motionlab.data.h36m import NUM_COLUMNS
 from motionlab.errors import ConfigError
 from motionlab.models.contract import Forecaster
+from motionlab.models.space_time import separable_graph
 
 #: Coordinates per "joint": xyz, or three exp-map columns.
 COORDINATES = 3
@@ -104,8 +105,7 @@ class GraphLayer(nn.Module):
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         skip = self.skip(x)
-        x = torch.einsum("bctv,vts->bcsv", x, self.time_affinity)
-        x = torch.einsum("bctv,tvw->bctw", x, self.joint_affinity)
+        x = separable_graph(x, self.time_affinity, self.joint_affinity)
         x = self.dropout(self.norm(self.mix(x)))
         return self.activation(x + skip)
 
