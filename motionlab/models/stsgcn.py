@@ -55,6 +55,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import torch
 from torch import nn
@@ -264,32 +265,14 @@ class STSGCNAngles(STSGCN):
 
     space = "expmap"
 
-    def __init__(
-        self,
-        input_size: int,
-        observed_frames: int = 10,
-        output_frames: int = 25,
-        hidden_channels: Sequence[int] = (64, 32, 64),
-        extrapolator_layers: int = 4,
-        extrapolator_kernel: int = 3,
-        dropout: float = 0.1,
-        extrapolator_dropout: float = 0.0,
-    ) -> None:
+    def __init__(self, input_size: int, **options: Any) -> None:
+        """``options``: :class:`STSGCN`'s, with its defaults."""
         if input_size != NUM_COLUMNS:
             raise ConfigError(
                 f"{type(self).__name__} reads the release's {NUM_COLUMNS} exp-map columns, "
                 f"not {input_size}"
             )
-        super().__init__(
-            input_size,
-            observed_frames,
-            output_frames,
-            hidden_channels,
-            extrapolator_layers,
-            extrapolator_kernel,
-            dropout,
-            extrapolator_dropout,
-        )
+        super().__init__(input_size, **options)
         self.register_buffer("columns", torch.tensor(ANGLE_COLUMNS), persistent=False)
 
     @property
