@@ -10,7 +10,8 @@
     python -m motionlab.train ckpt_path=outputs/train/.../checkpoints/last.ckpt   # resume
 
 Runs go to outputs/train/<date>/<time>/: TensorBoard logs (`tensorboard --logdir outputs`),
-checkpoints (one per evaluation, plus last.ckpt), and results.json of the final model.
+checkpoints (one per evaluation, plus last.ckpt), and results.json of the checkpoint
+`select=` names (the final one unless the run holds S11 out).
 """
 
 from __future__ import annotations

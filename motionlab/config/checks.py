@@ -1,8 +1,8 @@
 """Checks of the configuration values every command reads, before any work is done.
 
 A bad value stops a command with one line naming the key, the value and what is allowed
-(``motionlab.config.friendly_errors`` prints it), instead of a traceback from deep inside
-Lightning or torch minutes later.
+(``motionlab.config.friendly.friendly_errors`` prints it), instead of a traceback from
+deep inside Lightning or torch minutes later.
 """
 
 from __future__ import annotations

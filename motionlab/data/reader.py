@@ -75,8 +75,7 @@ class ZipSource(ReleaseSource):
             return self._zip.read(self.members[sequence])
         except (zipfile.BadZipFile, zlib.error, OSError, EOFError) as err:
             raise DataError(
-                f"{self.where(sequence)}: the zip member is corrupt ({err}). "
-                "Fetch h3.6m.zip again (its sha256 is in the data README)."
+                f"{self.where(sequence)}: the zip member is corrupt ({err}). Fetch h3.6m.zip again."
             ) from err
 
     def fingerprint(self, sequence: SequenceId) -> str:

@@ -7,7 +7,7 @@ space once (Euler poses, joint positions) and shared by all metrics. The evaluat
 (:mod:`motionlab.evaluation.scoring`), the results layout
 (:mod:`motionlab.evaluation.schema`), the report and ``motionlab.compare`` read
 :data:`METRIC_REGISTRY`, so a metric added to it is computed, stored, tabled and
-compared with no other change (``docs/evaluation.md`` works an example).
+compared with no other change (``docs/metrics.md`` works an example).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """One early evaluation, so that a run shows it is sane long before its first validation.
 
 The in-training validation comes every ``trainer.val_check_interval`` steps (1000 by
-default: 20 minutes and more on a CPU). :class:`EarlyEvaluation` scores the model once,
+default: several minutes on a CPU). :class:`EarlyEvaluation` scores the model once,
 at ``early_eval_step`` (``conf/train.yaml``), as that validation does (the official srnn8
 windows of every action, the same precision), prints one line and logs the same
 ``val/...`` scalars to the run's loggers (TensorBoard's curves then begin at that step).
