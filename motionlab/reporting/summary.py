@@ -67,9 +67,16 @@ def seed_cells(
 
 
 def _cells(runs: list[Results], metric: str, digits: int) -> tuple[list[str], list[str]]:
-    """The summary's cells over the seeds, and the actions averaged over."""
+    """The summary's cells over the seeds, and the actions averaged over. A metric that
+    only some of the entry's seeds were scored by (a run made before it existed) says
+    which seeds its cells are of, so that they are not read as the whole entry's."""
     values, actions = seed_cells(runs, metric)
     shown = [spread([v[key] for v in values.values() if key in v], digits) for key in CELLS]
+    entry_seeds = {r.seed for r in runs}
+    scored = sorted(s for s, v in values.items() if v and s is not None)
+    if values and len(scored) < len(entry_seeds - {None}):
+        which = f"seed{'s' * (len(scored) > 1)} {', '.join(map(str, scored))}"
+        shown = [c if c == MISSING else f"{c} ({which})" for c in shown]
     return shown, actions
 
 
@@ -133,7 +140,8 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
         "mean ± std; the seed spread is the yardstick for a distance to the paper. A "
         "row's runs in another budget or precision are their own entry (named after both), "
         "never averaged in. Data: complete, or how many of the recordings the run reads "
-        f"were absent from the copy it ran on. {MISSING}: not scored.",
+        f"were absent from the copy it ran on. {MISSING}: not scored; (seed N): only those "
+        "seeds were scored by that metric.",
         "",
         *markdown_table(header, shown),
         "",

@@ -361,3 +361,25 @@ def test_entries_of_other_budgets_and_precisions_stand_apart(tmp_path: Path) -> 
     both = report.split("## One seed in both precisions")[1].split("##")[0]
     assert "Residual sup. (MA), 10,000 steps, seed 0: fp32 - bf16" in both
     assert "walking 80 ms +0.600, seed std 0.071" in both  # 0.90 - 0.30; std of 0.30, 0.40
+
+
+def test_a_metric_only_some_seeds_were_scored_by_names_those_seeds(tmp_path: Path) -> None:
+    """A run made before a metric existed has no numbers for it: the opening table's cells
+    of that metric are then of the other seeds only, and say so."""
+
+    def glance_line(with_mpjpe: tuple[int, ...]) -> str:
+        folder = tmp_path / "".join(map(str, with_mpjpe))
+        for seed in (0, 1):
+            fake_results(folder / str(seed), "Residual sup. (MA)", "all", {"walking": 0.3}, seed)
+            file = folder / str(seed) / "results.json"
+            data = json.loads(file.read_text())
+            data.update(step=10_000, checkpoint="final", provenance={"precision": "bf16-mixed"})
+            if seed in with_mpjpe:
+                data["actions_mpjpe"] = {"walking": {str(m): 20.0 + seed for m in PAPER_MS}}
+            file.write_text(json.dumps(data))
+        write_report(folder)
+        glance = (folder / "report.md").read_text().split("## The record at a glance")[1]
+        return next(x for x in glance.splitlines() if x.startswith("| Residual sup. (MA)"))
+
+    assert glance_line((1,)).endswith("| 0.33 ± 0.00 (0.81) |" + " 21.0 (seed 1) |" * 4)
+    assert glance_line((0, 1)).endswith("| 0.33 ± 0.00 (0.81) |" + " 20.5 ± 0.7 |" * 4)
