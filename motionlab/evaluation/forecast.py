@@ -16,7 +16,7 @@ from motionlab.errors import ConfigError
 from motionlab.evaluation.kinematics import complete_skeleton, euler_positions
 from motionlab.evaluation.scoring import Forecast, to_euler
 from motionlab.evaluation.spaces import euler_poses, has_angles, to_model_space
-from motionlab.models.contract import device_of, space_of
+from motionlab.models.contract import device_of, eval_batch_of, space_of
 
 
 def protocol_forecaster(model: nn.Module, normalization: Normalization) -> Forecast:
@@ -38,7 +38,7 @@ def protocol_forecaster(model: nn.Module, normalization: Normalization) -> Forec
             return predicted.unflatten(-1, (len(MOVING_JOINTS), 3))
         return euler_poses(predicted, space, normalization)
 
-    return Forecast(forecast, angles)
+    return Forecast(forecast, angles, eval_batch_of(model))
 
 
 @torch.no_grad()

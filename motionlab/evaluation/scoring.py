@@ -14,6 +14,7 @@ from motionlab.data.normalization import Normalization
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
 from motionlab.evaluation.metrics import METRIC_REGISTRY, ScoredFrames
+from motionlab.models.contract import EVAL_BATCH
 
 #: Milliseconds reported by the paper (80-400) and by later work (560, 1000).
 REPORT_MS: tuple[int, ...] = (80, 160, 320, 400, 560, 1000)
@@ -40,6 +41,7 @@ class Forecast:
 
     predict: Callable[[torch.Tensor, int], torch.Tensor]
     angles: bool = True
+    batch: int = EVAL_BATCH  # windows per call: the model's ``eval_batch``
 
     def __call__(self, observed: torch.Tensor, frames: int) -> torch.Tensor:
         return self.predict(observed, frames)
@@ -50,7 +52,6 @@ def window_errors(
     windows: Mapping[str, torch.Tensor],
     normalization: Normalization,
     source_frames: int = 50,
-    chunk: int = 2048,
 ) -> dict[str, dict[str, torch.Tensor]]:
     """Each window's error per predicted frame: {metric: {action: (windows, T)}}.
 
@@ -63,12 +64,14 @@ def window_errors(
     errors: dict[str, dict[str, torch.Tensor]] = {metric.name: {} for metric in scored}
     if not windows:
         return errors
-    # one forecast for every action's windows together (the model reads its weights once
-    # per step), in chunks of at most ``chunk`` windows to bound memory
+    # every action's windows forecast together, ``forecast.batch`` windows a call (the
+    # model's eval_batch: the batch it runs fastest at, which also bounds memory)
     actions = list(windows)
     stacked = torch.cat([windows[a] for a in actions])
     observed, future = stacked[:, :source_frames], stacked[:, source_frames:]
-    predicted = torch.cat([forecast(part, future.shape[1]) for part in observed.split(chunk)])
+    predicted = torch.cat(
+        [forecast(part, future.shape[1]) for part in observed.split(forecast.batch)]
+    )
     target = to_euler(future, normalization)
     sizes = [len(windows[a]) for a in actions]
     pairs = zip(actions, predicted.split(sizes), target.split(sizes), strict=True)

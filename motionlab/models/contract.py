@@ -55,6 +55,15 @@ and frame, in the model's space)
     input_size) in its space, and returns the loss to minimise, instead of the
     forecast-the-last-frames loss above (the next-frame prior-work models use it).
 
+``eval_batch`` (default: :data:`EVAL_BATCH`, 2048)
+    How many windows one forward pass takes when the model is scored. Large batches suit
+    the paper's GRU (its products grow with the batch); a model with large activations
+    per window, convolutions over frames and joints, runs fastest in batches small
+    enough to stay in the CPU's caches (STS-GCN and siMLPe take 64, STARS 16: 1.6 to 3.2
+    times as fast as 1024 windows a pass on a CPU, ``benchmarks/eval_batch.py``). Only the speed
+    depends on it: in eval mode each window is forecast on its own, so the forecasts
+    agree to float rounding whatever the batch.
+
 ``weights`` (an optional config key: ``model.weights=path``)
     Weights trained elsewhere, loaded once the model is built
     (:mod:`motionlab.models.weights`: weights only, no pickled code); a model whose
@@ -85,6 +94,8 @@ Space = Literal["normalized", "expmap", "euler", "xyz"]
 SPACES: tuple[str, ...] = ("normalized", "expmap", "euler", "xyz")
 #: Columns of an ``xyz`` frame: the 22 moving joints x (x, y, z).
 XYZ_COLUMNS = 3 * len(MOVING_JOINTS)
+#: Windows per forward pass in evaluation, for a model that does not set ``eval_batch``.
+EVAL_BATCH = 2048
 
 
 class Forecaster(nn.Module):
@@ -132,6 +143,14 @@ def is_trainable(model: nn.Module) -> bool:
     if trainable is None:
         return any(p.requires_grad for p in model.parameters())
     return bool(trainable)
+
+
+def eval_batch_of(model: nn.Module) -> int:
+    """Windows per forward pass when ``model`` is scored (its ``eval_batch``, checked)."""
+    batch = getattr(model, "eval_batch", EVAL_BATCH)
+    if not isinstance(batch, int) or isinstance(batch, bool) or batch < 1:
+        raise ConfigError(f"{model_name(model)}.eval_batch is {batch!r}: a positive integer")
+    return batch
 
 
 def model_name(model: nn.Module) -> str:

@@ -68,6 +68,7 @@ class SiMLPe(Forecaster):
     """siMLPe on the 22 moving joints' positions (``space = "xyz"``, mm)."""
 
     space = "xyz"
+    eval_batch = 64  # windows per forward pass when scored: its fastest (the contract)
 
     def __init__(
         self,

@@ -168,6 +168,7 @@ class STARS(Forecaster):
     "xyz"``, mm)."""
 
     space = "xyz"
+    eval_batch = 16  # windows per forward pass when scored: its fastest (the contract)
 
     def __init__(
         self,

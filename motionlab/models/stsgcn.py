@@ -130,6 +130,7 @@ class STSGCN(Forecaster):
     """STS-GCN on the 22 moving joints' positions (``space = "xyz"``, mm)."""
 
     space = "xyz"
+    eval_batch = 64  # windows per forward pass when scored: its fastest (the contract)
 
     def __init__(
         self,
