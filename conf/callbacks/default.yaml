@@ -7,6 +7,17 @@ checkpoint:
   save_top_k: -1                                     # ... all kept
   save_last: true                                    # plus last.ckpt to resume from
   enable_version_counter: false  # last.ckpt is replaced, never set beside as last-v1.ckpt
+# last.ckpt also every `minutes` of training, whatever a step costs, so that a run killed
+# without warning (SIGKILL, a machine taken back) loses at most that much of its work
+resume_point:
+  _target_: motionlab.training.checkpoints.ResumePoint
+  dirpath: ${paths.run_dir}/checkpoints
+  train_time_interval:
+    _target_: datetime.timedelta
+    minutes: 10
+  save_top_k: 0                  # no step file: the kept checkpoints are the one above
+  save_last: true
+  enable_version_counter: false
 lr_monitor:
   _target_: lightning.pytorch.callbacks.LearningRateMonitor
   logging_interval: step

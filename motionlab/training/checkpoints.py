@@ -10,10 +10,25 @@ import os
 from pathlib import Path
 from typing import Any
 
+from lightning.pytorch.callbacks import ModelCheckpoint
 from lightning.pytorch.plugins.io import TorchCheckpointIO
 
 from motionlab.errors import ConfigError
 from motionlab.training.module import MotionForecaster
+
+
+class ResumePoint(ModelCheckpoint):
+    """``last.ckpt`` every ``train_time_interval`` of training, so that a run killed
+    without warning loses at most that much, however far apart its kept checkpoints are.
+
+    Configured with ``save_top_k=0, save_last=True``: it keeps no checkpoint of its own.
+    Unlike Lightning's callback it writes nothing when training ends: the kept
+    checkpoints' callback writes the final ``last.ckpt`` there, and a second write at the
+    end would replace it with a state that resumes one logging step later.
+    """
+
+    def on_train_end(self, trainer: Any, pl_module: Any) -> None:
+        return None
 
 
 class AtomicCheckpointIO(TorchCheckpointIO):
