@@ -75,9 +75,11 @@ def window_positions(
     truth's fixed joints and the joints that sit on others, as the MPJPE completes them."""
     observed = windows[:1, :SOURCE_FRAMES]
     forecast = protocol_forecaster(model, normalization)
-    predicted = forecast(observed, windows.shape[1] - SOURCE_FRAMES)[0]
     positions = euler_positions(to_euler(windows[0], normalization))
     future = positions[SOURCE_FRAMES:]
+    # in the truth's precision: under bf16 autocast (a validation) a model's output is
+    # bf16, which numpy, and so matplotlib, cannot read
+    predicted = forecast(observed, windows.shape[1] - SOURCE_FRAMES)[0].to(future.dtype)
     if forecast.angles:
         predicted = euler_positions(predicted)
     else:
