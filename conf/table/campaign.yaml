@@ -8,7 +8,7 @@
 # The run root is paths.run_root (MOTIONLAB_RUNS, default ~/.cache/motionlab/runs). Two
 # campaign processes on one machine share the plan (each job is locked while it runs);
 # with 2 cores, two processes under OMP_NUM_THREADS=1 finish the plan about twice as fast.
-# Precision follows the hardware (trainer.precision=auto): docs/sweeps.md#the-campaign-everything-the-record-should-hold.
+# Precision follows the hardware (trainer.precision=auto): docs/sweeps.md, "The campaign".
 # With the full release: hydra.sweeper.only_actions=null data.allow_missing=false.
 defaults:
   - override /hydra/sweeper: campaign

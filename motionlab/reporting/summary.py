@@ -72,9 +72,9 @@ def _cells(runs: list[Results], metric: str, digits: int) -> tuple[list[str], li
     which seeds its cells are of, so that they are not read as the whole entry's."""
     values, actions = seed_cells(runs, metric)
     shown = [spread([v[key] for v in values.values() if key in v], digits) for key in CELLS]
-    entry_seeds = {r.seed for r in runs}
-    scored = sorted(s for s, v in values.items() if v and s is not None)
-    if values and len(scored) < len(entry_seeds - {None}):
+    seeds = {r.seed for r in runs} - {None}
+    scored = sorted(s for s, v in values.items() if v and s in seeds)
+    if scored and len(scored) < len(seeds):
         which = f"seed{'s' * (len(scored) > 1)} {', '.join(map(str, scored))}"
         shown = [c if c == MISSING else f"{c} ({which})" for c in shown]
     return shown, actions
