@@ -51,10 +51,21 @@ def resample_weights(windows: int, bootstrap: Bootstrap, rng: np.random.Generato
     return counts / windows
 
 
+#: The grid replicates are snapped to before their percentiles are taken (2^-30, about
+#: 1e-9). A replicate is a mean of errors stored to a few decimals, so it can fall exactly
+#: on a rounding boundary of the printed digits (31.69995 printed to four), and the side a
+#: product's summation order puts it on differs between CPUs (BLAS kernels): the record's
+#: files would not regenerate byte for byte on another machine. No number of fewer than 31
+#: decimals lies halfway between two points of a binary grid this fine, so the snap is the
+#: same on every machine.
+REPLICATE_GRID = 2.0**-30
+
+
 def percentile_interval(replicates: np.ndarray, level: float) -> np.ndarray:
     """(resamples, ...) -> (2, ...): the central ``level`` range of the replicates."""
     tail = (1.0 - level) / 2.0
-    return np.quantile(replicates, [tail, 1.0 - tail], axis=0)
+    snapped = np.round(replicates / REPLICATE_GRID) * REPLICATE_GRID
+    return np.quantile(snapped, [tail, 1.0 - tail], axis=0)
 
 
 def mean_interval(

@@ -10,6 +10,7 @@ from motionlab.evaluation.intervals import (
     average_interval,
     mean_interval,
     paired_difference,
+    percentile_interval,
     seeds_interval,
 )
 
@@ -83,3 +84,17 @@ def test_seeds_add_their_spread_and_identical_seeds_add_nothing() -> None:
     assert (same[1] - same[0]) == pytest.approx(one[1] - one[0], rel=0.15)
     spread = seeds_interval([windows, windows + 0.5, windows - 0.5], Bootstrap())
     assert (spread[1] - spread[0]) > 2 * (same[1] - same[0])
+
+
+def test_an_interval_prints_alike_whatever_order_its_products_summed_in() -> None:
+    # 286 windows of errors stored to four decimals: a replicate mean can be exactly
+    # 31.69995, and two BLAS kernels then give the two doubles either side of it (measured
+    # on the record's siMLPe cell, OPENBLAS_CORETYPE=Prescott against the default kernel)
+    tie = 31.69995
+    below, above = np.nextafter(tie, 0.0), np.nextafter(tie, 100.0)
+    assert f"{below:.4f}" != f"{above:.4f}"  # unsnapped, the printed digit depends on it
+    printed = {
+        f"{percentile_interval(np.full((50, 1), value), 0.95)[0, 0]:.4f}"
+        for value in (below, tie, above)
+    }
+    assert len(printed) == 1
