@@ -32,9 +32,10 @@ from motionlab.config.friendly import friendly_errors
 from motionlab.config.overrides import hydra_command
 from motionlab.config.resume import checkpoint_and_run, resumed, started_as
 from motionlab.config.rows import row_of
-from motionlab.evaluation.results import VALIDATION_FILE, print_and_write
+from motionlab.evaluation.results import print_and_write
 from motionlab.evaluation.runner import Evaluation
 from motionlab.evaluation.schema import Results
+from motionlab.evaluation.validation_file import FILE as VALIDATION_FILE
 from motionlab.models.contract import is_trainable
 from motionlab.models.weights import read_state_dict
 from motionlab.run_state import choice, sweep_subdir

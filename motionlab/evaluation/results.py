@@ -9,9 +9,6 @@ from pathlib import Path
 from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.evaluation.schema import Results, write_results
 
-#: Beside results.json, a training run's in-training evaluation (step, action, ms, error).
-VALIDATION_FILE = "validation.csv"
-
 #: Paper rows of runs made without an experiment preset (e.g. ``motionlab.evaluate``).
 ROW_OF_MODEL = {
     "zero_velocity": "Zero-velocity",

@@ -68,8 +68,10 @@ def plot_error_curves(
     return path
 
 
-def plot_training_curves(curves: dict[str, dict[int, dict[int, float]]], path: str | Path) -> Path:
-    """One panel per row: its error at each horizon against the training step."""
+def plot_training_curves(
+    curves: dict[str, dict[int, dict[int, float]]], path: str | Path, metric: str = "Euler error"
+) -> Path:
+    """One panel per row: its error in ``metric`` at each horizon against the training step."""
     rows = list(curves)
     columns = min(len(rows), 4)
     lines = -(-len(rows) // columns)
@@ -84,7 +86,7 @@ def plot_training_curves(curves: dict[str, dict[int, dict[int, float]]], path: s
         axis.grid(alpha=0.3)
     for axis in list(axes.flat)[len(rows) :]:
         axis.set_visible(False)
-    axes[0][0].set_ylabel("Euler error")
+    axes[0][0].set_ylabel(metric)
     axes[0][0].legend(fontsize=7)
     figure.tight_layout()
     figure.savefig(path, dpi=110)

@@ -27,7 +27,12 @@ from motionlab.reporting.figures import plot_error_curves, plot_training_curves
 from motionlab.reporting.leaderboard import leaderboard_only, leaderboard_section
 from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.summary import data_of, precision_section, summary_section
-from motionlab.reporting.training_curves import curves_section, late_swing, row_curves
+from motionlab.reporting.training_curves import (
+    SHOWN_METRICS,
+    curves_section,
+    late_swing,
+    row_curves,
+)
 
 log = logging.getLogger(__name__)
 
@@ -518,6 +523,12 @@ def curves_by_row(cells: dict[tuple[str, str], Cell]) -> dict[str, dict[str, lis
     return curves
 
 
+def _training_figure(metric: str) -> str:
+    """The figure of the in-training curves in ``metric``: training.png for the paper's
+    Euler angles, training_<metric>.png for another."""
+    return "training.png" if metric == "euler" else f"training_{metric}.png"
+
+
 def write_report(
     folder: Path,
     out: Path | None = None,
@@ -559,10 +570,13 @@ def write_report(
     def link(path: Path) -> str:
         return Path(os.path.relpath(path, markdown_path.parent)).as_posix()
 
-    training = row_curves(runs)
-    training_figure = plot_training_curves(training, out / "training.png") if training else None
-    if training_figure:
-        written.append(training_figure)
+    training = {metric: row_curves(runs, metric) for metric in SHOWN_METRICS}
+    training_figures = {
+        metric: plot_training_curves(curves, out / _training_figure(metric), SHOWN_METRICS[metric])
+        for metric, curves in training.items()
+        if curves
+    }
+    written += training_figures.values()
 
     extra = [
         *differences_section(runs, compared),
@@ -574,7 +588,7 @@ def write_report(
         *protocol_lines,
         *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
         *leaderboard_section(everything, bootstrap or Bootstrap()),
-        *curves_section(training, link(training_figure) if training_figure else None),
+        *curves_section(training, {m: link(f) for m, f in training_figures.items()}),
         *runs_section(runs, folder),
     ]
     head, tables = markdown.split("\n## ", 1)

@@ -8,16 +8,25 @@ from pathlib import Path
 from conftest import compose_config
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
+from motionlab.evaluation.validation_file import curves, write_rows
 from motionlab.reporting.paper import write_report
-from motionlab.reporting.training_curves import read_curves
 from motionlab.train import train
-from motionlab.training.validation_log import write_rows
 
 
-def log_validation(run_dir: Path, values: dict[str, dict[int, list[float]]]) -> None:
-    """action -> ms -> errors at steps 1000, 2000, ..., as training writes them."""
+def read_curves(path: Path) -> dict[str, dict[int, dict[int, float]]]:
+    return curves(path, "euler")
+
+
+def log_validation(
+    run_dir: Path,
+    values: dict[str, dict[int, list[float]]],
+    metric: str = "euler",
+    every: int = 1000,
+) -> None:
+    """action -> ms -> errors at steps ``every``, 2 x ``every``, ..., as training writes
+    them in ``metric``."""
     rows = {
-        (1000 * (k + 1), action, ms): error
+        (every * (k + 1), action, ms, metric): error
         for action, by_ms in values.items()
         for ms, errors in by_ms.items()
         for k, error in enumerate(errors)
@@ -93,3 +102,54 @@ def test_a_far_cell_inside_the_runs_own_swing_says_so(tmp_path: Path) -> None:
     line = next(x for x in far.splitlines() if "Residual (SA), walking" in x)
     assert "160 ms -0.10" in line and "320 ms -0.25" in line
     assert "inside this run's own swing from step 2000 on: 160 ms 0.50–0.65)" in line
+
+
+def test_a_model_in_3d_keeps_its_curves_in_3d_and_an_angle_model_in_every_metric(
+    tmp_path: Path,
+) -> None:
+    common = ["data=synthetic", "trainer.enable_progress_bar=false", "eval_horizon_ms=400"]
+    for name, model in (
+        ("xyz", ["model=simlpe", "model.blocks=2"]),
+        ("gru", ["model.hidden_size=8"]),
+    ):
+        run = compose_config(
+            "train",
+            *common,
+            *model,
+            "trainer.max_steps=2",
+            "trainer.val_check_interval=2",
+            run_dir=tmp_path / name,
+        )
+        train(run)
+    header = {
+        name: (tmp_path / name / "validation.csv").read_text().splitlines()[0]
+        for name in ("xyz", "gru")
+    }
+    assert header == {"xyz": "step,action,ms,mm,mpjpe", "gru": "step,action,ms,euler,mm,mpjpe"}
+    xyz = curves(tmp_path / "xyz" / "validation.csv", "mpjpe")
+    assert set(xyz["walking"][400]) == {2} and xyz["walking"][400][2] > 0
+    assert curves(tmp_path / "xyz" / "validation.csv", "euler") == {}
+
+
+def test_the_report_follows_a_model_in_3d_and_shows_a_long_run_in_ten_steps(
+    tmp_path: Path,
+) -> None:
+    runs = tmp_path / "runs"
+    _results(runs / "short", "Residual sup. (MA)", "all")
+    log_validation(runs / "short", {"walking": {400: [1.0, 0.9]}})
+    _results(runs / "long", "m in 3D", "all")
+    # 50 evaluations every 577 steps, as STS-GCN's recipe: the table shows every fifth
+    log_validation(
+        runs / "long", {"walking": {400: [float(k) for k in range(50)]}}, "mpjpe", every=577
+    )
+    write_report(runs)
+    section = (runs / "report.md").read_text().split("## During training")[1].split("\n## ")[0]
+    euler, mpjpe = section.split("MPJPE (mm) on the protocol's windows")
+    assert "| Residual sup. (MA) | 400 | 1.00 | 0.90 |" in euler and "m in 3D" not in euler
+    assert "10 of these runs' 50 evaluations:" in mpjpe
+    header = next(line for line in mpjpe.splitlines() if line.startswith("| row |"))
+    assert header.split(" | ")[2:] == [str(577 * k) for k in range(5, 51, 5)][:-1] + ["28850 |"]
+    assert "| m in 3D | 400 | 4.00 | 9.00 |" in mpjpe and mpjpe.rstrip().endswith(
+        "(training_mpjpe.png)"
+    )
+    assert (runs / "training_mpjpe.png").is_file() and (runs / "training.png").is_file()

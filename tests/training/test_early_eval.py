@@ -12,7 +12,7 @@ from tensorboard.backend.event_processing.event_accumulator import EventAccumula
 
 from motionlab.config.checks import TRAIN_RULES, check
 from motionlab.errors import ConfigError
-from motionlab.reporting.training_curves import read_curves
+from motionlab.evaluation.validation_file import curves
 from motionlab.train import train
 from motionlab.training.early_eval import is_due, summary
 
@@ -63,7 +63,7 @@ def test_the_early_evaluation_is_the_validations_and_changes_nothing_of_the_run(
     assert logged(tmp_path / "early")[1] == pytest.approx(logged(tmp_path / "validated")[1])
     assert f"400 ms {logged(tmp_path / 'validated')[1]:.2f}" in line
     # validation.csv keeps the validation only; the run trains and ends as without it
-    assert set(read_curves(tmp_path / "early/validation.csv")["walking"][80]) == {3}
+    assert set(curves(tmp_path / "early/validation.csv", "euler")["walking"][80]) == {3}
     assert (tmp_path / "early/validation.csv").read_bytes() == (
         tmp_path / "plain/validation.csv"
     ).read_bytes()
