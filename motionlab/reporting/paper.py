@@ -20,9 +20,10 @@ from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results, ResultsError, read_results
+from motionlab.precision_names import short as short_precision
 from motionlab.reference import PAPER_MS, published, table_layout
 from motionlab.reporting.across_protocols import plot_protocol_averages, protocol_sections
-from motionlab.reporting.entries import labelled
+from motionlab.reporting.entries import entry_key, labelled
 from motionlab.reporting.figures import plot_error_curves, plot_training_curves
 from motionlab.reporting.leaderboard import leaderboard_only, leaderboard_section
 from motionlab.reporting.markdown import markdown_table
@@ -325,11 +326,22 @@ def _against_seeds(
     ]
 
 
-def budget_section(compared: list[Comparison], base: dict[str, str]) -> list[str]:
+#: Said where a row's two budgets were trained in different precisions.
+_PRECISIONS_DIFFER = (
+    ' The precisions differ; what a change of precision alone moves is in "One seed in both'
+    ' precisions".'
+)
+
+
+def budget_section(
+    compared: list[Comparison], base: dict[str, str], runs: list[Results]
+) -> list[str]:
     """For each row trained both at the record's 10,000 steps and at the paper's 100,000:
     which of its cells moved towards the paper's with the longer budget and which did not,
-    the test of "the budget" as the cause of a far cell."""
+    the test of "the budget" as the cause of a far cell. Each side names its precision
+    (the two may differ: precision follows the machine a run was trained on)."""
     diffs = {(c.table, c.row, c.action, c.ms): c.diff for c in compared if c.diff is not None}
+    precision = {paper_row(r): entry_key(r)[2] for r in runs}
     lines = []
     for entry, row in sorted(base.items()):
         if entry == row or "[100k steps" not in entry:
@@ -342,10 +354,12 @@ def budget_section(compared: list[Comparison], base: dict[str, str]) -> list[str
             cell = f"{action} {ms} ms {short:+.2f} -> {long:+.2f}"
             (towards if abs(long) < abs(short) else away).append(cell)
         if towards or away:
+            short_in, long_in = short_precision(precision[row]), short_precision(precision[entry])
             lines += [
-                f"- {row}, 10,000 -> 100,000 steps: {len(towards)} cells moved towards the "
-                f"paper ({', '.join(towards) or 'none'}); {len(away)} did not "
-                f"({', '.join(away) or 'none'}).",
+                f"- {row}, 10,000 steps ({short_in}) -> 100,000 ({long_in}): {len(towards)} "
+                f"cells moved towards the paper ({', '.join(towards) or 'none'}); "
+                f"{len(away)} did not ({', '.join(away) or 'none'})."
+                + ("" if short_in == long_in else _PRECISIONS_DIFFER),
             ]
     if not lines:
         return []
@@ -580,7 +594,7 @@ def write_report(
 
     extra = [
         *differences_section(runs, compared),
-        *budget_section(compared, base),
+        *budget_section(compared, base, runs),
         *precision_section(runs, base),
         *([notes.read_text().rstrip(), ""] if notes.is_file() else []),
         f"![Error vs time, Figure 3's actions]({link(figure)})",

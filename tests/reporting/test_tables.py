@@ -357,10 +357,28 @@ def test_entries_of_other_budgets_and_precisions_stand_apart(tmp_path: Path) -> 
     assert "| 100,000 | bf16 | 0 | 2 absent |" in glance
     budget = report.split("## The paper's budget")[1].split("##")[0]
     assert f"walking 80 ms {0.35 - paper[80]:+.2f} -> +0.01" in budget
+    assert "- Residual sup. (MA), 10,000 steps (bf16) -> 100,000 (bf16): 1 cells" in budget
+    assert "precisions differ" not in budget
     assert report.index("## The record at a glance") < report.index("## Table 1 — walking")
     both = report.split("## One seed in both precisions")[1].split("##")[0]
     assert "Residual sup. (MA), 10,000 steps, seed 0: fp32 - bf16" in both
     assert "walking 80 ms +0.600, seed std 0.071" in both  # 0.90 - 0.30; std of 0.30, 0.40
+
+
+def test_a_budget_trained_in_another_precision_says_so(tmp_path: Path) -> None:
+    for name, steps, precision, value in (
+        ("a", 10_000, "bf16-mixed", 0.5),
+        ("b", 100_000, "32-true", 0.4),
+    ):
+        fake_results(tmp_path / name, "Residual sup. (MA)", "all", {"walking": value})
+        file = tmp_path / name / "results.json"
+        data = json.loads(file.read_text())
+        data.update(step=steps, checkpoint="final", provenance={"precision": precision})
+        file.write_text(json.dumps(data))
+    write_report(tmp_path)
+    [line] = section((tmp_path / "report.md").read_text(), "The paper's budget")[3:4]
+    assert line.startswith("- Residual sup. (MA), 10,000 steps (bf16) -> 100,000 (fp32): ")
+    assert line.endswith('is in "One seed in both precisions".')
 
 
 def test_a_metric_only_some_seeds_were_scored_by_names_those_seeds(tmp_path: Path) -> None:
