@@ -61,21 +61,34 @@ def step_flops(batch: int, width: int, hidden: int) -> float:
     return 3.0 * forward
 
 
-def matmul_peak(device: str, dtype: torch.dtype, rows: int, size: int = 2048) -> float:
+def matmul_peak(
+    device: str, dtype: torch.dtype, rows: int, size: int = 2048, budget_s: float = 3.0
+) -> float:
     """GFLOP/s of a (rows x size) by (size x size) product, the best of several runs and of
     both operand orders (x @ W and W @ x.T: at few rows the second is much faster on a CPU).
+    Each order gets about ``budget_s`` seconds: where bf16 is emulated (a CPU without bf16
+    instructions) one 2048-row product takes seconds, and a fixed count would take an hour.
     """
     a = torch.randn(rows, size, device=device, dtype=dtype)
     b = torch.randn(size, size, device=device, dtype=dtype)
     best = float("inf")
     for product in (lambda: a @ b, lambda: b @ a.T):
-        for _ in range(20 if rows < size else 5):
+        product()
+        _sync(device)
+        start = time.perf_counter()
+        product()
+        _sync(device)
+        once = time.perf_counter() - start
+        inner = max(1, min(10, int(0.05 / once)))  # a timing of ~50 ms or one product
+        timings = min(20 if rows < size else 5, int(budget_s / (once * inner)))
+        best = min(best, once)
+        for _ in range(timings):
             _sync(device)
             start = time.perf_counter()
-            for _ in range(10):
+            for _ in range(inner):
                 product()
             _sync(device)
-            best = min(best, (time.perf_counter() - start) / 10)
+            best = min(best, (time.perf_counter() - start) / inner)
     return 2 * rows * size * size / best / 1e9
 
 
