@@ -114,9 +114,9 @@ def _header(steps: list[int]) -> list[str]:
 
 
 def _rows(row_errors: RowCurves, rows: list[str], steps: list[int]) -> list[list[str]]:
-    return [
-        [row, str(ms), *(f"{by_ms[ms][s]:.2f}" if s in by_ms[ms] else "—" for s in steps)]
-        for row in rows
-        for by_ms in [row_errors[row]]
-        for ms in sorted(by_ms)
-    ]
+    lines = []
+    for row in rows:
+        for ms, by_step in sorted(row_errors[row].items()):
+            errors = (f"{by_step[s]:.2f}" if s in by_step else "—" for s in steps)
+            lines.append([row, str(ms), *errors])
+    return lines
