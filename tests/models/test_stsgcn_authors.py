@@ -82,7 +82,10 @@ def test_the_port_computes_what_the_authors_model_computes(mode: str) -> None:
     expected = case[f"predicted_{mode}"]
     assert predicted.shape == expected.shape == (3, 6, 15)
     assert expected.abs().mean() > 0.1
-    torch.testing.assert_close(predicted, expected, atol=1e-5, rtol=1e-5)
+    # float32 through every layer: another CPU's kernels move an output by up to ~2e-5
+    # (1.7e-5 on an AVX2-only EPYC); a wrong index or layer moves it by the output's own
+    # size (~0.5)
+    torch.testing.assert_close(predicted, expected, atol=1e-4, rtol=1e-4)
 
 
 def test_the_3d_release_forecasts_what_the_authors_code_forecasts() -> None:
