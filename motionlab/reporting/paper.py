@@ -357,7 +357,8 @@ def budget_section(
             short_in, long_in = short_precision(precision[row]), short_precision(precision[entry])
             lines += [
                 f"- {row}, 10,000 steps ({short_in}) -> 100,000 ({long_in}): {len(towards)} "
-                f"cells moved towards the paper ({', '.join(towards) or 'none'}); "
+                f"cell{'' if len(towards) == 1 else 's'} moved towards the paper "
+                f"({', '.join(towards) or 'none'}); "
                 f"{len(away)} did not ({', '.join(away) or 'none'})."
                 + ("" if short_in == long_in else _PRECISIONS_DIFFER),
             ]

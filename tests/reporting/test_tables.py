@@ -357,7 +357,7 @@ def test_entries_of_other_budgets_and_precisions_stand_apart(tmp_path: Path) -> 
     assert "| 100,000 | bf16 | 0 | 2 absent |" in glance
     budget = report.split("## The paper's budget")[1].split("##")[0]
     assert f"walking 80 ms {0.35 - paper[80]:+.2f} -> +0.01" in budget
-    assert "- Residual sup. (MA), 10,000 steps (bf16) -> 100,000 (bf16): 1 cells" in budget
+    assert "- Residual sup. (MA), 10,000 steps (bf16) -> 100,000 (bf16): 1 cell moved" in budget
     assert "precisions differ" not in budget
     assert report.index("## The record at a glance") < report.index("## Table 1 — walking")
     both = report.split("## One seed in both precisions")[1].split("##")[0]
