@@ -18,6 +18,7 @@ from pathlib import Path
 
 from motionlab.data.h36m import ACTIONS, TEST_SUBJECT
 from motionlab.evaluation.intervals import Bootstrap
+from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results, ResultsError, read_results
 from motionlab.precision_names import short as short_precision
@@ -587,7 +588,9 @@ def write_report(
 
     training = {metric: row_curves(runs, metric) for metric in SHOWN_METRICS}
     training_figures = {
-        metric: plot_training_curves(curves, out / _training_figure(metric), SHOWN_METRICS[metric])
+        metric: plot_training_curves(
+            curves, out / _training_figure(metric), METRIC_REGISTRY[metric].title
+        )
         for metric, curves in training.items()
         if curves
     }

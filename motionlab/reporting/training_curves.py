@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections import Counter, defaultdict
 from collections.abc import Iterator
 
+from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
 from motionlab.evaluation.validation_file import FILE, curves
@@ -13,9 +14,9 @@ from motionlab.reporting.markdown import markdown_table
 
 #: The horizons the report follows through training.
 SHOWN_MS = (80, 400, 1000)
-#: The metrics it follows, with their names: angles for the paper's rows, the field's 3D
-#: error for every model (the only curve of a model in 3D).
-SHOWN_METRICS = {"euler": "Euler-angle error", "mpjpe": "MPJPE (mm)"}
+#: The metrics it follows: angles for the paper's rows, the field's 3D error for every
+#: model (the only curve of a model in 3D).
+SHOWN_METRICS = ("euler", "mpjpe")
 #: A table shows at most this many evaluations of a run, evenly spaced, the last included.
 MAX_COLUMNS = 10
 
@@ -79,8 +80,9 @@ def curves_section(by_metric: dict[str, RowCurves], figures: dict[str, str]) -> 
     for metric, row_errors in by_metric.items():
         if not row_errors:
             continue
+        title = METRIC_REGISTRY[metric].title
         lines += [
-            f"{SHOWN_METRICS[metric]} on the protocol's windows, averaged over each row's "
+            f"{title} on the protocol's windows, averaged over each row's "
             "actions, by training step (from each run's `validation.csv`).",
             "",
         ]
@@ -90,7 +92,7 @@ def curves_section(by_metric: dict[str, RowCurves], figures: dict[str, str]) -> 
                 lines += [f"{len(shown)} of these runs' {len(steps)} evaluations:", ""]
             lines += [*markdown_table(_header(shown), _rows(row_errors, rows, shown)), ""]
         if metric in figures:
-            lines += [f"![{SHOWN_METRICS[metric]} by training step]({figures[metric]})", ""]
+            lines += [f"![{title} by training step]({figures[metric]})", ""]
     return ["## During training", "", *lines] if lines else []
 
 
