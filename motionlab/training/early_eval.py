@@ -19,11 +19,13 @@ from typing import Any
 import lightning as L
 import torch
 
+from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.training.datamodule import MotionDataModule
-from motionlab.training.module import MotionForecaster, validation_metrics
+from motionlab.training.module import MotionForecaster, scalar_prefix, validation_metrics
 
-#: The averages the line shows: the Euler-angle error, or for a model in 3D the MPJPE.
-SHOWN = (("val", "Euler-angle error"), ("val_mpjpe", "MPJPE (mm)"))
+#: The metric whose averages the line shows: the Euler-angle error, or for a model in 3D
+#: (no angles) the MPJPE.
+SHOWN = ("euler", "mpjpe")
 
 
 def is_due(step: int | None, global_step: int, val_check_interval: Any) -> bool:
@@ -36,7 +38,8 @@ def is_due(step: int | None, global_step: int, val_check_interval: Any) -> bool:
 
 def summary(step: int, metrics: dict[str, float]) -> str:
     """The one line: the average over actions at each reported horizon."""
-    for prefix, name in SHOWN:
+    for metric in SHOWN:
+        prefix = scalar_prefix(metric)
         averages = {
             int(key.rsplit("/", 1)[1].removesuffix("ms")): value
             for key, value in metrics.items()
@@ -44,7 +47,8 @@ def summary(step: int, metrics: dict[str, float]) -> str:
         }
         if averages:
             shown = ", ".join(f"{ms} ms {averages[ms]:.2f}" for ms in sorted(averages))
-            return f"early evaluation at step {step} (srnn8, average over actions): {name} {shown}"
+            title = METRIC_REGISTRY[metric].title
+            return f"early evaluation at step {step} (srnn8, average over actions): {title} {shown}"
     return f"early evaluation at step {step}: no windows to score"
 
 

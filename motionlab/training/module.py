@@ -17,13 +17,19 @@ from motionlab.models.contract import model_loss, space_of
 from motionlab.training.forecaster_config import build_forecaster
 
 
+def scalar_prefix(metric: str) -> str:
+    """The prefix of a metric's logged scalars: ``val`` for the Euler-angle error (the
+    paper's, the curves TensorBoard shows first), ``val_<metric>`` for the others."""
+    return "val" if metric == "euler" else f"val_{metric}"
+
+
 def validation_metrics(errors: dict[str, dict[str, torch.Tensor]]) -> dict[str, float]:
     """The scalars an evaluation on the protocol logs, from {metric: {action: per-frame
     error}}: ``val/<action>/<ms>ms`` and ``val/average/<ms>ms`` for the Euler-angle error,
     ``val_<metric>/...`` for the others (``val_mm``, ``val_mpjpe``)."""
     metrics = {}
     for metric, curves in errors.items():
-        prefix = "val" if metric == "euler" else f"val_{metric}"
+        prefix = scalar_prefix(metric)
         picked = {a: pick_ms(curve) for a, curve in curves.items()}
         for action, values in picked.items():
             metrics.update({f"{prefix}/{action}/{ms}ms": v for ms, v in values.items()})

@@ -81,6 +81,11 @@ def test_it_runs_once_at_its_step_unless_the_validation_scores_that_step() -> No
     assert summary(7, metrics) == (
         "early evaluation at step 7 (srnn8, average over actions): MPJPE (mm) 80 ms 41.50"
     )
+    metrics |= {"val/average/80ms": 0.25, "val/average/400ms": 1.5}  # angles come first
+    assert summary(7, metrics) == (
+        "early evaluation at step 7 (srnn8, average over actions): "
+        "Euler-angle error 80 ms 0.25, 400 ms 1.50"
+    )
 
 
 @pytest.mark.parametrize("value", ["0", "-5", "1.5", "abc"])
