@@ -11,10 +11,10 @@ from conftest import TINY_SWEEP
 from hydra import compose, initialize_config_dir
 
 from hydra_plugins.motionlab_table_sweeper.table_sweeper import table_jobs
+from motionlab.config.training_run import train
 from motionlab.reference import PAPER_MS, published, table_layout
 from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.paper import write_report
-from motionlab.train import train
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 PRESETS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))

@@ -8,9 +8,9 @@ from pathlib import Path
 from conftest import compose_config
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
+from motionlab.config.training_run import train
 from motionlab.evaluation.validation_file import curves, write_rows
 from motionlab.reporting.paper import write_report
-from motionlab.train import train
 
 
 def read_curves(path: Path) -> dict[str, dict[int, dict[int, float]]]:

@@ -11,9 +11,9 @@ from conftest import compose_config
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from motionlab.config.checks import TRAIN_RULES, check
+from motionlab.config.training_run import train
 from motionlab.errors import ConfigError
 from motionlab.evaluation.validation_file import curves
-from motionlab.train import train
 from motionlab.training.early_eval import is_due, summary
 
 TINY = [

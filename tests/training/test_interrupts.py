@@ -20,7 +20,7 @@ import torch
 from conftest import compose_config
 from omegaconf import open_dict
 
-from motionlab.train import train
+from motionlab.config.training_run import train
 from motionlab.training import interrupts
 from motionlab.training.checkpoints import AtomicCheckpointIO
 from motionlab.training.interrupts import (

@@ -12,10 +12,10 @@ import pytest
 from conftest import compose_config
 from hydra.core.global_hydra import GlobalHydra
 
+from motionlab.config.training_run import train_and_select
 from motionlab.errors import ConfigError
 from motionlab.evaluation.schema import read_results
 from motionlab.reporting.paper import write_report
-from motionlab.train import train_and_select
 from motionlab.training.selection import Score, chosen, resolve_rule
 
 FIELD_SPLIT = [

@@ -10,9 +10,9 @@ import torch
 from conftest import compose_config, quiet_trainer, tiny_forecaster
 from omegaconf import DictConfig
 
+from motionlab.config.training_run import train
 from motionlab.data.synthetic import write_synthetic_release
 from motionlab.evaluate import evaluate
-from motionlab.train import train
 
 TINY = ["data=synthetic", "model.hidden_size=16", "trainer.enable_progress_bar=false"]
 
