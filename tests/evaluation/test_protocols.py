@@ -3,18 +3,19 @@ ranking, and paired comparisons of two runs."""
 
 from __future__ import annotations
 
+import copy
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from motionlab.compare import compare
 from motionlab.data import load_motion_data
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.runner import evaluate_model
-from motionlab.evaluation.schema import Results, write_results
+from motionlab.evaluation.schema import Results, ResultsError, write_results
 from motionlab.models import RunningAverage
+from motionlab.reporting.comparison import compare
 from motionlab.reporting.paper import write_report
 
 PROTOCOLS = ("srnn8", "random256", "all")
@@ -82,6 +83,29 @@ def test_the_paired_difference_is_the_difference_of_the_means(scored) -> None:
     # a run against itself: no difference, a zero-width interval
     mean, bounds = compare(one, one, "all", "mm", Bootstrap())[1]["average (2)"]
     assert np.allclose(mean, 0) and np.allclose(bounds, 0)
+
+
+def test_runs_that_did_not_score_the_same_windows_are_not_compared(scored) -> None:
+    one = Results.from_dict(scored[1])
+    moved = copy.deepcopy(scored[4])
+    windows = moved["protocols"]["random256"]["windows"]["eating"]
+    windows[0] = [windows[0][0], windows[0][1] + 1]  # one window starts a frame later
+    with pytest.raises(ResultsError, match="eating: the runs scored different windows"):
+        compare(one, Results.from_dict(moved), "random256", "euler", Bootstrap())
+    only_walking = copy.deepcopy(scored[4])
+    for name in ("actions", "per_window"):
+        only_walking["protocols"]["random256"][name].pop("walking")
+    walking = copy.deepcopy(scored[1])
+    for name in ("actions", "per_window"):
+        walking["protocols"]["random256"][name].pop("eating")
+    with pytest.raises(ResultsError, match="share no evaluated action"):
+        compare(
+            Results.from_dict(walking),
+            Results.from_dict(only_walking),
+            "random256",
+            "euler",
+            Bootstrap(),
+        )
 
 
 def test_the_report_shows_each_protocol_and_the_ranking(scored, tmp_path: Path) -> None:
