@@ -15,6 +15,7 @@ import argparse
 from pathlib import Path
 
 from motionlab.config.friendly import friendly_errors
+from motionlab.evaluation.schema import ResultsError
 from motionlab.reporting.paper import write_report
 
 
@@ -38,7 +39,7 @@ def main(argv: list[str] | None = None) -> None:
     )
     args = parser.parse_args(argv)
     if not args.folder.is_dir():
-        raise SystemExit(f"error: {args.folder}: no such folder")
+        raise ResultsError(f"{args.folder}: no such folder; give a run or multirun folder")
     files = write_report(args.folder, args.out, args.markdown or record_markdown(args))
     print("wrote " + ", ".join(map(str, files)))
 

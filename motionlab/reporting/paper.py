@@ -557,8 +557,8 @@ def write_report(
     included as the report's prose."""
     runs = find_results(folder)
     if not runs:
-        raise SystemExit(
-            f"error: no results.json below {folder}: run an evaluation or a sweep first"
+        raise ResultsError(
+            f"{folder}: no results.json below it; run an evaluation or a sweep first"
         )
     everything, base = labelled(runs)
     # a run's results under its other checkpoint rules, per-horizon models: the board's

@@ -140,6 +140,18 @@ def test_compare_names_a_broken_file_in_one_line(tmp_path: Path, cli) -> None:
     assert line.startswith(f"error: {broken}: not JSON")
 
 
+def test_report_of_a_folder_without_results_says_so_in_one_line(tmp_path: Path, cli) -> None:
+    (tmp_path / "empty").mkdir()
+    for folder, says in (
+        (tmp_path / "empty", "no results.json below it"),
+        (tmp_path / "nope", "no such folder"),
+    ):
+        done = cli("motionlab.report", str(folder))
+        assert done.returncode == 2
+        [line] = done.stderr.strip().splitlines()
+        assert line.startswith(f"error: {folder}") and says in line
+
+
 def test_report_names_the_only_results_file_when_it_is_broken(tmp_path: Path, cli) -> None:
     broken = _broken(tmp_path / "runs" / "job")
     done = cli("motionlab.report", str(tmp_path / "runs"))
