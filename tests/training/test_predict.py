@@ -9,12 +9,12 @@ import pytest
 import torch
 from conftest import compose_config
 
+from motionlab.config.training_run import train
 from motionlab.data import load_motion_data
 from motionlab.errors import ConfigError
 from motionlab.evaluation.angles import poses_to_euler
 from motionlab.evaluation.forecast import protocol_forecaster
 from motionlab.predict import Predictor
-from motionlab.train import train
 
 
 def compose_train(*overrides: str):
