@@ -25,6 +25,7 @@ from motionlab.evaluation.intervals import (
 from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
+from motionlab.reporting.cells import MISSING
 from motionlab.reporting.field3d import METRIC as FIELD_METRIC
 from motionlab.reporting.field3d import field_section
 from motionlab.reporting.markdown import markdown_table
@@ -173,7 +174,7 @@ def protocol_sections(
                             + [runs_count]
                         )
             without = _rows_without_angles(cells, protocol) if metric == "euler" else []
-            shown_rows += [[row, "average", *("—" for _ in ms)] for row in without]
+            shown_rows += [[row, "average", *(MISSING for _ in ms)] for row in without]
             lines += [*markdown_table(header, shown_rows), ""]
             if without:
                 lines += ["—: a model in 3D positions; it has no Euler angles to score.", ""]

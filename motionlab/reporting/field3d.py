@@ -14,6 +14,7 @@ import numpy as np
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.reference import published_field_3d
+from motionlab.reporting.cells import MISSING
 from motionlab.reporting.markdown import markdown_table
 
 METRIC = "mpjpe"
@@ -69,7 +70,7 @@ def field_section(
             csv_rows += _csv(protocol, row, label, ms, mean, bounds, None)
         if protocol == PUBLISHED_UNDER:
             for row, values in published_field_3d().items():
-                cells_shown = [f"{values[m]:.1f}" if m in values else "—" for m in ms]
+                cells_shown = [f"{values[m]:.1f}" if m in values else MISSING for m in ms]
                 shown.append([f"{row} (*published*)", "average (15)", *cells_shown])
         header = ["row", "action", *(f"{m} ms" for m in ms)]
         lines += [f"### {protocol}: MPJPE (mm)", "", *markdown_table(header, shown), ""]

@@ -26,6 +26,7 @@ from motionlab.evaluation.schema import Results
 from motionlab.evaluation.scoring import frame_of_ms
 from motionlab.reference import Printed3D, printed_3d
 from motionlab.reporting.across_protocols import averages, gather_protocols, paired_average
+from motionlab.reporting.cells import MISSING
 from motionlab.reporting.markdown import markdown_table
 
 #: The horizons the leaderboard shows, and the one it ranks at (the field's longest).
@@ -38,8 +39,7 @@ LAST_WITH_S11 = "last (S11 trained on)"
 #: A run that held S11 out but was not scored under the other rules.
 LAST_HELD_OUT = "last (S11 held out, not scored)"
 #: What a printed row's selection rule means.
-PRINTED_RULE = {**SELECTION_TITLES, "test": "chosen on S5 (test)", "": "—"}
-MISSING = "—"
+PRINTED_RULE = {**SELECTION_TITLES, "test": "chosen on S5 (test)", "": MISSING}
 
 
 @dataclass(frozen=True)

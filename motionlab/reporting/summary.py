@@ -16,11 +16,11 @@ from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
 from motionlab.precision_names import short
 from motionlab.reference import published, table_layout
+from motionlab.reporting.cells import MISSING
 from motionlab.reporting.markdown import markdown_table
 
 SUMMARY_MS = (80, 400)
 OFFICIAL = "srnn8"
-MISSING = "—"
 
 
 def per_seed(runs: list[Results], metric: str) -> dict[int | None, dict[str, dict[int, float]]]:

@@ -10,6 +10,7 @@ from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
 from motionlab.evaluation.validation_file import FILE, curves
+from motionlab.reporting.cells import MISSING
 from motionlab.reporting.markdown import markdown_table
 
 #: The horizons the report follows through training.
@@ -119,6 +120,6 @@ def _rows(row_errors: RowCurves, rows: list[str], steps: list[int]) -> list[list
     lines = []
     for row in rows:
         for ms, by_step in sorted(row_errors[row].items()):
-            errors = (f"{by_step[s]:.2f}" if s in by_step else "—" for s in steps)
+            errors = (f"{by_step[s]:.2f}" if s in by_step else MISSING for s in steps)
             lines.append([row, str(ms), *errors])
     return lines
