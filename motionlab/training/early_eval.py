@@ -23,8 +23,8 @@ from motionlab.evaluation.metrics import METRIC_REGISTRY
 from motionlab.training.datamodule import MotionDataModule
 from motionlab.training.module import MotionForecaster, scalar_prefix, validation_metrics
 
-#: The metric whose averages the line shows: the Euler-angle error, or for a model in 3D
-#: (no angles) the MPJPE.
+#: The metrics the line may show, the first one scored: the Euler-angle error, or for a
+#: model in 3D (no angles) the MPJPE.
 SHOWN = ("euler", "mpjpe")
 
 
