@@ -218,18 +218,26 @@ def _last_checkpoint(run: Path) -> tuple[int, list[dict[str, Any]]]:
         return 0, []
 
 
+#: A job's speed is read from its latest segments, back to at least this many steps: the
+#: code and the machine's load of now, not those of a segment run days ago beside other work.
+RECENT_STEPS = 1000
+
+
 def speed_from_segments(
     segments: Iterable[dict[str, Any]], device: str, precision: str
 ) -> float | None:
-    """Seconds per step over the segments that ran on ``device`` (the same CPU model and
-    thread count) in ``precision``; None without any."""
+    """Seconds per step over the latest segments (in the order given, oldest first) that
+    ran on ``device`` (the same CPU model and thread count) in ``precision``, back to at
+    least :data:`RECENT_STEPS` steps, or all of them if they hold fewer; None without any."""
     steps = seconds = 0.0
-    for segment in segments:
+    for segment in reversed(list(segments)):
         if segment.get("device") != device or segment.get("precision") != precision:
             continue
         trained = int(segment.get("steps_to", 0)) - int(segment.get("steps_from", 0))
         if trained > 0 and segment.get("wall_s"):
             steps, seconds = steps + trained, seconds + float(segment["wall_s"])
+        if steps >= RECENT_STEPS:
+            break
     return seconds / steps if steps else None
 
 

@@ -115,7 +115,7 @@ def test_a_job_held_by_another_process_is_running_and_cannot_be_taken(tmp_path: 
         assert mine  # released with its holder
 
 
-def test_speed_comes_from_the_segments_of_this_device_and_precision() -> None:
+def test_speed_comes_from_the_latest_segments_of_this_device_and_precision() -> None:
     here = "cpu: AMD EPYC (x86_64), 1 threads"
     segments = [
         {
@@ -148,9 +148,12 @@ def test_speed_comes_from_the_segments_of_this_device_and_precision() -> None:
             "wall_s": 260,
         },
     ]
-    assert speed_from_segments(segments, here, "bf16-mixed") == (220 + 260) / 2000
+    assert speed_from_segments(segments, here, "bf16-mixed") == 260 / 1000  # the latest
     assert speed_from_segments(segments, here, "32-true") == 0.34
     assert speed_from_segments(segments, "cuda: H100", "bf16-mixed") is None
+    # a latest segment shorter than RECENT_STEPS reaches back to the one before it
+    short = {**segments[-1], "steps_from": 5000, "steps_to": 5400, "wall_s": 60}
+    assert speed_from_segments([*segments, short], here, "bf16-mixed") == (260 + 60) / 1400
 
 
 def test_cheapest_first_and_the_dry_runs_table() -> None:
