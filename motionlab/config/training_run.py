@@ -224,7 +224,7 @@ def record_folder(cfg: DictConfig, results: Results) -> Path | None:
     return Path(to_absolute_path(str(cfg.record))) / name
 
 
-def keep_earlier_results(run_dir: Path) -> None:
+def _keep_earlier_results(run_dir: Path) -> None:
     """``results.json``/``.csv`` of a run continued past its end, renamed after their step
     (``results-step10000.json``), so that the continued run's own do not replace them."""
     step = json.loads((run_dir / "results.json").read_text()).get("step")
@@ -246,7 +246,7 @@ def run_and_record(cfg: DictConfig) -> None:
         print(f"{run_dir}: finished (its results.json is there), nothing to do")
         return
     if finished.exists():  # continued past its end: the earlier results are kept beside
-        keep_earlier_results(run_dir)
+        _keep_earlier_results(run_dir)
     quiet_lightning()
     results, other_rules = train_and_select(cfg)
     if not results:  # a data-parallel run's other processes

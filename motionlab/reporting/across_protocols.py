@@ -177,7 +177,8 @@ def protocol_sections(
             shown_rows += [[row, "average", *(MISSING for _ in ms)] for row in without]
             lines += [*markdown_table(header, shown_rows), ""]
             if without:
-                lines += ["—: a model in 3D positions; it has no Euler angles to score.", ""]
+                no_angles = f"{MISSING}: a model in 3D positions; it has no Euler angles to score."
+                lines += [no_angles, ""]
     field_lines, field_rows = field_section(cells, average, protocols, bootstrap)
     lines += field_lines
     csv_rows += field_rows

@@ -43,8 +43,10 @@ def test_every_form_computes_the_product_as_defined(form: str, shape: tuple) -> 
 
 
 def test_auto_composes_stsgcn_s_product_and_not_stars_s() -> None:
-    assert composed_work(10, 22) == pytest.approx(220 / 32)  # STS-GCN: 10 frames, 22 joints
-    assert composed_work(35, 22) == pytest.approx(770 / 57)  # STARS: 35 DCT coefficients
+    for frames in (10, 35):  # STS-GCN's 10 frames, STARS's 35 DCT coefficients; 22 joints
+        separable = 22 * frames * frames + frames * 22 * 22  # the two mixes' multiply-adds
+        composed = (frames * 22) ** 2  # one (T V x T V) matrix on each feature map
+        assert composed_work(frames, 22) == pytest.approx(composed / separable)
 
     def traced(frames: int) -> set[str]:
         x = torch.randn(1, 1, frames, 22)
