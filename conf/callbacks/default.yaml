@@ -34,3 +34,8 @@ curves:
 early_eval:
   _target_: motionlab.training.early_eval.EarlyEvaluation
   step: ${early_eval_step}
+# with the progress bar off (trainer.enable_progress_bar=false: a run in the background,
+# its output in a log), a line every `minutes` instead: the step, s/step and the time left
+progress_lines:
+  _target_: motionlab.training.progress.ProgressLines
+  minutes: 10
