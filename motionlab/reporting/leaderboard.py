@@ -98,16 +98,26 @@ def _fmt(mean: float, bounds: np.ndarray | None) -> str:
     return f"{mean:.1f} [{bounds[0]:.1f}, {bounds[1]:.1f}]"
 
 
-def leaderboard_section(runs: Sequence[Results], bootstrap: Bootstrap) -> list[str]:
-    """The leaderboard's markdown: per protocol, every row's MPJPE (and Euler error where
-    it has one) at :data:`SHOWN_MS` ranked at :data:`RANK_MS`, with which neighbours the
-    paired intervals resolve; the printed rows beside; whether the order changes between
-    protocols; STS-GCN's printed table reproduced; and what the board teaches. Nothing
-    when no run has a 3D error under a protocol."""
+@dataclass(frozen=True)
+class Board:
+    """What the leaderboard is made of: every row's per-action cells and averages, by
+    ``(protocol, metric, row)``, how each row's checkpoint was chosen and its seeds."""
+
+    runs: list[Results]  # renamed to their board rows; per-horizon models apart
+    horizon_models: list[Results]
+    cells: dict
+    average: dict  # (protocol, metric, row) -> (ms, mean, interval, actions)
+    checkpoint: dict[str, str]
+    seeds: dict[str, set[int]]
+    protocols: list[str]  # those with a 3D error, in the order reports list them
+
+
+def board_of(runs: Sequence[Results], bootstrap: Bootstrap) -> Board | None:
+    """The board of every run that kept per-window errors (None when none has a 3D error
+    under any protocol)."""
     horizon_models = [r for r in runs if per_horizon(r)]
-    runs = [r for r in runs if not per_horizon(r)]
     renamed, checkpoint, seeds = [], {}, {}
-    for results in runs:
+    for results in (r for r in runs if not per_horizon(r)):
         entry = entry_of(results)
         results = replace(results, row=entry.name)
         name = paper_row(results)  # the name the protocol cells go by
@@ -118,7 +128,21 @@ def leaderboard_section(runs: Sequence[Results], bootstrap: Bootstrap) -> list[s
     average = averages(cells, bootstrap)
     protocols = [p for p in PROTOCOLS if any(k[:2] == (p, "mpjpe") for k in average)]
     if not protocols:
+        return None
+    return Board(renamed, horizon_models, cells, average, checkpoint, seeds, protocols)
+
+
+def leaderboard_section(
+    board: Board | None, bootstrap: Bootstrap, figure: str | None = None
+) -> list[str]:
+    """The leaderboard's markdown: per protocol, every row's MPJPE (and Euler error where
+    it has one) at :data:`SHOWN_MS` ranked at :data:`RANK_MS`, with which neighbours the
+    paired intervals resolve; the printed rows beside; whether the order changes between
+    protocols; ``figure`` (its link) drawn; STS-GCN's printed table reproduced; and what
+    the board teaches. Nothing without a board."""
+    if board is None:
         return []
+    average, checkpoint = board.average, board.checkpoint
     lines = [
         "## Leaderboard: the field's models, like for like",
         "",
@@ -136,8 +160,8 @@ def leaderboard_section(runs: Sequence[Results], bootstrap: Bootstrap) -> list[s
         "",
     ]
     orders: dict[str, list[str]] = {}
-    for protocol in protocols:
-        ranked = _ranked(average, protocol)
+    for protocol in board.protocols:
+        ranked = ranked_rows(average, protocol)
         if not ranked:
             continue
         covered = ranked[0][2]
@@ -149,7 +173,7 @@ def leaderboard_section(runs: Sequence[Results], bootstrap: Bootstrap) -> list[s
         rows = []
         for rank, (name, _, _) in enumerate(ranked, 1):
             rows.append(
-                [str(rank), name, checkpoint[name], str(len(seeds[name]))]
+                [str(rank), name, checkpoint[name], str(len(board.seeds[name]))]
                 + _cells(average, protocol, "mpjpe", name)
                 + _cells(average, protocol, "euler", name)
             )
@@ -158,10 +182,12 @@ def leaderboard_section(runs: Sequence[Results], bootstrap: Bootstrap) -> list[s
                 rows.append(_printed_row(printed))
         lines += [f"### {protocol}: average over {len(covered)} actions", ""]
         lines += [*markdown_table(header, rows), ""]
-        lines += _neighbours(ranked, average, cells, protocol, bootstrap)
+        lines += _neighbours(ranked, average, board.cells, protocol, bootstrap)
     lines += _order_lines(orders)
-    lines += _cumulative_section(renamed, checkpoint, horizon_models)
-    lines += _lessons(average, checkpoint, protocols)
+    if figure:
+        lines += [f"![The leaderboard's rows against time, per protocol]({figure})", ""]
+    lines += _cumulative_section(board.runs, checkpoint, board.horizon_models)
+    lines += _lessons(average, checkpoint, board.protocols)
     return lines
 
 
@@ -177,7 +203,7 @@ def rank_ms(average: dict, protocol: str) -> int | None:
     return RANK_MS if RANK_MS in common else max(common, default=None)
 
 
-def _ranked(average: dict, protocol: str) -> list[tuple[str, float, frozenset]]:
+def ranked_rows(average: dict, protocol: str) -> list[tuple[str, float, frozenset]]:
     """(row, MPJPE at :func:`rank_ms`, actions) of the rows over the protocol's largest
     action set, best first."""
     at = rank_ms(average, protocol)

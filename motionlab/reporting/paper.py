@@ -37,7 +37,8 @@ from motionlab.reporting.cells import (
 from motionlab.reporting.entries import labelled
 from motionlab.reporting.far_cells import budget_section, differences_section
 from motionlab.reporting.figures import plot_error_curves, plot_training_curves
-from motionlab.reporting.leaderboard import leaderboard_only, leaderboard_section
+from motionlab.reporting.leaderboard import board_of, leaderboard_only, leaderboard_section
+from motionlab.reporting.leaderboard_figure import plot_leaderboard
 from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.summary import data_of, precision_section, summary_section
 from motionlab.reporting.training_curves import (
@@ -221,8 +222,8 @@ def write_report(
 ) -> list[Path]:
     """report.md (or ``markdown_path``), report.csv and figure3.png of every run below
     ``folder``, and for the runs that kept per-window errors protocols.csv and
-    protocols.png (every protocol with intervals); a ``notes.md`` in ``folder`` is
-    included as the report's prose."""
+    protocols.png (every protocol with intervals), and for those with a 3D error
+    leaderboard.png; a ``notes.md`` in ``folder`` is included as the report's prose."""
     runs = find_results(folder)
     if not runs:
         raise ResultsError(
@@ -263,6 +264,9 @@ def write_report(
         if curves
     }
     written += training_figures.values()
+    board = board_of(everything, bootstrap or Bootstrap())
+    board_figure = plot_leaderboard(board, out / "leaderboard.png") if board else None
+    written += [board_figure] if board_figure else []
 
     extra = [
         *differences_section(runs, compared),
@@ -273,7 +277,9 @@ def write_report(
         "",
         *protocol_lines,
         *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
-        *leaderboard_section(everything, bootstrap or Bootstrap()),
+        *leaderboard_section(
+            board, bootstrap or Bootstrap(), link(board_figure) if board_figure else None
+        ),
         *curves_section(training, {m: link(f) for m, f in training_figures.items()}),
         *runs_section(runs, folder),
     ]

@@ -9,7 +9,7 @@ import pytest
 
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.schema import Results
-from motionlab.reporting.leaderboard import leaderboard_only, leaderboard_section
+from motionlab.reporting.leaderboard import board_of, leaderboard_only, leaderboard_section
 
 MS = [80, 400, 1000]
 ACTIONS = ("walking", "eating")
@@ -55,7 +55,8 @@ def results(
 
 
 def board(*runs: Results) -> str:
-    return "\n".join(leaderboard_section(runs, Bootstrap(resamples=200)))
+    bootstrap = Bootstrap(resamples=200)
+    return "\n".join(leaderboard_section(board_of(runs, bootstrap), bootstrap))
 
 
 @pytest.fixture(scope="module")
@@ -130,3 +131,35 @@ def test_only_the_headline_rule_and_full_length_models_reach_the_other_sections(
     )
     assert leaderboard_only(results("STS-GCN (x)", weights="w", ms=[80]))
     assert not leaderboard_only(results("STS-GCN (x)", weights="w"))
+
+
+def test_the_figure_draws_each_ranked_row_and_the_printed_numbers_at_the_horizon() -> None:
+    from motionlab.reporting.leaderboard_figure import leaderboard_figure
+
+    s11 = {"rule": "s11", "title": "chosen on S11", "headline": True}
+    oracle = {"rule": "test", "title": "chosen on S5 (oracle)", "headline": False}
+    runs = (
+        results("STS-GCN (h36_3d_25frames_ckpt)", 1.2, weights="w"),
+        results("STS-GCN (h36_3d_2frames_ckpt)", 1.0, weights="w", ms=[80]),
+        results("Mine", 1.0, step=100, selection=s11),
+        results("Mine", 0.9, step=80, selection=oracle),
+    )
+    (axis,) = leaderboard_figure(board_of(runs, Bootstrap(resamples=50))).axes
+    lines = {line.get_label(): line for line in axis.get_lines()}
+    assert axis.get_title() == "random256"
+    # the released model solid, the run's S11 choice dashed, its oracle dash-dotted; the
+    # 2-frame model is not ranked, so not drawn
+    styles = {label: line.get_linestyle() for label, line in lines.items()}
+    assert {k: v for k, v in styles.items() if "printed" not in k} == {
+        "STS-GCN (h36_3d_25frames_ckpt)": "-",
+        "Mine · chosen on S11": "--",
+        "Mine · chosen on S5 (oracle)": "-.",
+    }
+    oracle_line = lines["Mine · chosen on S5 (oracle)"]
+    expected = [0.9 * np.mean([HARDNESS[a][:, i].mean() for a in ACTIONS]) for i in range(3)]
+    np.testing.assert_allclose(oracle_line.get_ydata(), expected)
+    # random256's printed numbers at the horizon (siMLPe's 109.4 at 1000 ms); STS-GCN's
+    # cumulative means measure something else and are left out
+    printed = lines["siMLPe (printed, random256)"]
+    assert list(printed.get_xdata())[-1] == 1000 and list(printed.get_ydata())[-1] == 109.4
+    assert not any(label.startswith("STS-GCN (printed") for label in lines)
