@@ -106,6 +106,64 @@ def seeds_interval(
     return percentile_interval(replicates, bootstrap.level)
 
 
+def seeds_average_interval(
+    per_action: Mapping[str, np.ndarray], bootstrap: Bootstrap
+) -> np.ndarray:
+    """Interval of the average over actions of a row of several seeds, seeds and windows
+    together: {action: (seeds, windows, ...)} -> (2, ...). Each replicate resamples each
+    action's windows (the same resample for every seed, as in :func:`seeds_interval`) and
+    picks the seeds with replacement once for all actions, since a seed is one trained
+    model. One seed gives :func:`average_interval` of its windows."""
+    weights = _window_weights(per_action, bootstrap)
+    replicates = _average_replicates(per_action, weights, _seed_picks(per_action, bootstrap, 0))
+    return percentile_interval(replicates, bootstrap.level)
+
+
+def paired_seeds_average_interval(
+    first: Mapping[str, np.ndarray], second: Mapping[str, np.ndarray], bootstrap: Bootstrap
+) -> np.ndarray:
+    """Interval of the average over actions of ``second`` minus ``first`` (two rows scored
+    on the same windows, {action: (seeds, windows, ...)} each): each replicate resamples
+    each action's windows once for both rows, and picks each row's seeds with
+    replacement on its own (the rows' seeds are different models, not pairs). One seed
+    each gives :func:`average_interval` of the window-by-window differences."""
+    weights = _window_weights(first, bootstrap)
+    replicates = _average_replicates(
+        second, weights, _seed_picks(second, bootstrap, 1)
+    ) - _average_replicates(first, weights, _seed_picks(first, bootstrap, 0))
+    return percentile_interval(replicates, bootstrap.level)
+
+
+def _window_weights(
+    per_action: Mapping[str, np.ndarray], bootstrap: Bootstrap
+) -> dict[str, np.ndarray]:
+    """Each action's resample weights (resamples, windows), from the action's own stream."""
+    return {
+        a: resample_weights(e.shape[1], bootstrap, bootstrap.rng(a)) for a, e in per_action.items()
+    }
+
+
+def _seed_picks(per_action: Mapping[str, np.ndarray], bootstrap: Bootstrap, row: int) -> np.ndarray:
+    """(resamples, seeds): the seeds each replicate takes, with replacement (all zeros for
+    one seed); ``row`` keeps two rows' picks apart."""
+    seeds = {e.shape[0] for e in per_action.values()}
+    if len(seeds) != 1:
+        raise ValueError(f"every action needs the same seeds, got counts {sorted(seeds)}")
+    (count,) = seeds
+    return bootstrap.rng(f"seeds {row}").integers(0, count, size=(bootstrap.resamples, count))
+
+
+def _average_replicates(
+    per_action: Mapping[str, np.ndarray], weights: Mapping[str, np.ndarray], picked: np.ndarray
+) -> np.ndarray:
+    """(resamples, ...): each replicate's average over actions of its picked seeds' means."""
+    replicates = []
+    for action, errors in per_action.items():
+        means = np.einsum("rw,sw...->sr...", weights[action], errors)  # (seeds, resamples, ...)
+        replicates.append(means[picked, np.arange(len(picked))[:, None]].mean(axis=1))
+    return np.mean(replicates, axis=0)
+
+
 def paired_difference(
     a: np.ndarray, b: np.ndarray, bootstrap: Bootstrap, name: str = ""
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -18,8 +18,9 @@ import numpy as np
 from motionlab.data.window_draws import PROTOCOLS
 from motionlab.evaluation.intervals import (
     Bootstrap,
-    average_interval,
     mean_interval,
+    paired_seeds_average_interval,
+    seeds_average_interval,
     seeds_interval,
 )
 from motionlab.evaluation.metrics import METRIC_REGISTRY
@@ -56,6 +57,10 @@ class ProtocolCell:
     def windows(self) -> np.ndarray:
         """Per-window errors averaged over seeds (the windows are the same for every seed)."""
         return np.mean(self.per_seed, axis=0)
+
+    def seeds(self) -> np.ndarray:
+        """(seeds, windows, len(ms)): each seed's per-window errors."""
+        return np.stack(self.per_seed)
 
 
 def per_window_views(results: Results) -> dict[str, dict[str, dict[str, np.ndarray]]]:
@@ -107,16 +112,27 @@ def averages(
     cells: dict[tuple[str, str, str, str], ProtocolCell], bootstrap: Bootstrap
 ) -> dict[tuple[str, str, str], tuple[list[int], np.ndarray, np.ndarray, int]]:
     """{(protocol, metric, row): (ms, mean, interval, actions)} over the actions each row
-    has; the interval resamples windows within each action (seeds averaged)."""
+    has; the interval resamples windows within each action and, for a row of several
+    seeds, the seeds (:func:`_by_seed`)."""
     grouped: dict[tuple[str, str, str], list[ProtocolCell]] = defaultdict(list)
     for (protocol, metric, row, _action), cell in sorted(cells.items()):
         grouped[(protocol, metric, row)].append(cell)
     out = {}
     for key, group in grouped.items():
         mean = np.mean([c.mean() for c in group], axis=0)
-        bounds = average_interval({c.action: c.windows() for c in group}, bootstrap)
+        bounds = seeds_average_interval(_by_seed(group), bootstrap)
         out[key] = (group[0].ms, mean, bounds, frozenset(c.action for c in group))
     return out
+
+
+def _by_seed(group: Sequence[ProtocolCell]) -> dict[str, np.ndarray]:
+    """{action: (seeds, windows, ms)} of one row's cells. A row's k-th seed is its k-th run
+    in every action, so the seeds are resampled as models; where the actions hold
+    different numbers of seeds (runs that cover different actions) there is no such
+    pairing, and each action's seeds are averaged into one."""
+    if len({len(c.per_seed) for c in group}) == 1:
+        return {c.action: c.seeds() for c in group}
+    return {c.action: c.windows()[None] for c in group}
 
 
 def protocol_sections(
@@ -198,18 +214,17 @@ def paired_average(
     bootstrap: Bootstrap,
 ) -> tuple[np.ndarray, np.ndarray] | None:  # fmt: skip
     """The average over ``actions`` of ``rows[1]`` minus ``rows[0]``, window by window, and
-    its interval with each action's windows resampled together for both rows: (ms,), (2,
-    ms); None where an action's windows or horizons differ between them. Several seeds:
-    their per-window errors are averaged first, so the interval is over windows only."""
-    differences = {}
-    for action in sorted(actions):
-        a, b = (cells[(protocol, metric, row, action)] for row in rows)
-        errors_a, errors_b = a.windows(), b.windows()
-        if a.ms != b.ms or errors_a.shape != errors_b.shape:
+    its interval with each action's windows resampled together for both rows and each
+    row's seeds resampled on their own: (ms,), (2, ms); None where an action's windows or
+    horizons differ between them."""
+    group = {row: [cells[(protocol, metric, row, a)] for a in sorted(actions)] for row in rows}
+    for a, b in zip(*group.values(), strict=True):
+        if a.ms != b.ms or a.per_seed[0].shape != b.per_seed[0].shape:
             return None
-        differences[action] = errors_b - errors_a
-    mean = np.mean([d.mean(axis=0) for d in differences.values()], axis=0)
-    return mean, average_interval(differences, bootstrap)
+    first, second = (group[row] for row in rows)
+    mean = np.mean([b.mean() - a.mean() for a, b in zip(first, second, strict=True)], axis=0)
+    bounds = paired_seeds_average_interval(_by_seed(first), _by_seed(second), bootstrap)
+    return mean, bounds
 
 
 def ranking_section(

@@ -13,6 +13,7 @@ the protocol, rule and averaging their paper used.
 
 from __future__ import annotations
 
+import statistics
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
@@ -25,7 +26,12 @@ from motionlab.evaluation.results import SELECTION_TITLES, SYNTHETIC, paper_row
 from motionlab.evaluation.schema import Results
 from motionlab.evaluation.scoring import frame_of_ms
 from motionlab.reference import Printed3D, printed_3d
-from motionlab.reporting.across_protocols import averages, gather_protocols, paired_average
+from motionlab.reporting.across_protocols import (
+    averages,
+    gather_protocols,
+    paired_average,
+    per_window_views,
+)
 from motionlab.reporting.cells import MISSING
 from motionlab.reporting.markdown import markdown_table
 
@@ -153,6 +159,9 @@ def leaderboard_section(
         "nothing trained (a baseline), the last of a run that trained on S11 (the paper's "
         "split), or, for a run that held S11 out, the last, the one chosen on S11, and the "
         "one chosen on the test subject, an oracle no honest table should print. "
+        "A row of several seeds gives their mean; its interval and its neighbours' paired "
+        "differences resample the seeds as well as the windows, and *seed std* is the "
+        "spread of the seeds' averages. "
         f"Ranked by the average at {RANK_MS} ms. Rows marked *printed* are what each paper "
         "printed (15-action averages, under the windows, rule and averaging it names; "
         "*cumulative*: the mean over every predicted frame up to the horizon): a "
@@ -166,14 +175,17 @@ def leaderboard_section(
             continue
         covered = ranked[0][2]
         orders[protocol] = [name for name, *_ in ranked]
+        at = rank_ms(average, protocol)
         header = [
-            "rank", "model", "checkpoint", "runs",
+            "rank", "model", "checkpoint", "runs", f"seed std {at} ms",
             *(f"MPJPE {m} ms" for m in SHOWN_MS), *(f"Euler {m} ms" for m in SHOWN_MS),
         ]  # fmt: skip
         rows = []
         for rank, (name, _, _) in enumerate(ranked, 1):
+            spread = seed_spread(board.runs, protocol, name, covered, at)
             rows.append(
                 [str(rank), name, checkpoint[name], str(len(board.seeds[name]))]
+                + [MISSING if spread is None else f"{spread:.1f}"]
                 + _cells(average, protocol, "mpjpe", name)
                 + _cells(average, protocol, "euler", name)
             )
@@ -201,6 +213,24 @@ def rank_ms(average: dict, protocol: str) -> int | None:
     ]
     common = set.intersection(*horizons) if horizons else set()
     return RANK_MS if RANK_MS in common else max(common, default=None)
+
+
+def seed_spread(
+    runs: Sequence[Results], protocol: str, row: str, actions: frozenset[str], ms: int | None
+) -> float | None:
+    """The sample std, over a row's seeds, of each seed's MPJPE at ``ms`` averaged over
+    ``actions`` (the spread a reader compares a gap between rows with); None for a row
+    with fewer than two seeds that score all of them."""
+    values = []
+    for results in runs:
+        if paper_row(results) != row or ms not in results.ms:
+            continue
+        errors = per_window_views(results).get(protocol, {}).get("mpjpe", {})
+        if not actions <= set(errors):
+            continue
+        column = list(results.ms).index(ms)
+        values.append(float(np.mean([errors[a][:, column].mean() for a in sorted(actions)])))
+    return statistics.stdev(values) if len(values) > 1 else None
 
 
 def ranked_rows(average: dict, protocol: str) -> list[tuple[str, float, frozenset]]:
@@ -241,6 +271,7 @@ def _printed_row(printed: Printed3D) -> list[str]:
         MISSING,
         f"{printed.model} (*printed*, {printed.source})",
         PRINTED_RULE.get(printed.selection, printed.selection),
+        MISSING,
         MISSING,
         *values,
         *([MISSING] * len(SHOWN_MS)),

@@ -10,7 +10,9 @@ from motionlab.evaluation.intervals import (
     average_interval,
     mean_interval,
     paired_difference,
+    paired_seeds_average_interval,
     percentile_interval,
+    seeds_average_interval,
     seeds_interval,
 )
 
@@ -84,6 +86,44 @@ def test_seeds_add_their_spread_and_identical_seeds_add_nothing() -> None:
     assert (same[1] - same[0]) == pytest.approx(one[1] - one[0], rel=0.15)
     spread = seeds_interval([windows, windows + 0.5, windows - 0.5], Bootstrap())
     assert (spread[1] - spread[0]) > 2 * (same[1] - same[0])
+
+
+def four_actions(seed: int) -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return {f"a{k}": rng.gamma(4.0, 0.25, size=(32, 2)) + k for k in range(4)}
+
+
+def test_one_seed_averages_as_its_windows_do() -> None:
+    actions, bootstrap = four_actions(3), Bootstrap(resamples=300)
+    one_seed = {a: e[None] for a, e in actions.items()}
+    np.testing.assert_array_equal(
+        seeds_average_interval(one_seed, bootstrap), average_interval(actions, bootstrap)
+    )
+    other = four_actions(4)
+    paired = paired_seeds_average_interval(
+        one_seed, {a: e[None] for a, e in other.items()}, bootstrap
+    )
+    difference = {a: other[a] - actions[a] for a in actions}
+    np.testing.assert_allclose(paired, average_interval(difference, bootstrap), atol=1e-8)
+
+
+def test_a_gap_smaller_than_the_seed_spread_is_not_resolved() -> None:
+    """Row B is row A plus 1 on every window, but B's three seeds sit at -4, 0 and +4 of
+    their mean: averaged over its seeds first, the gap is exactly 1 (resolved); with the
+    seeds resampled as models, it is not."""
+    first = {a: np.stack([e, e, e]) for a, e in four_actions(6).items()}
+    offsets = np.array([-4.0, 0.0, 4.0])[:, None, None]
+    second = {a: e + 1.0 + offsets for a, e in first.items()}
+    bootstrap = Bootstrap(resamples=400)
+    low, high = paired_seeds_average_interval(first, second, bootstrap)[:, 0]
+    assert low < 0 < high
+    averaged = {a: second[a].mean(axis=0) - first[a].mean(axis=0) for a in first}
+    np.testing.assert_allclose(average_interval(averaged, bootstrap), 1.0)
+    # the row's own interval widens by the spread: a replicate of three picks ranges over
+    # means -4 ... +4 around the row's
+    own = seeds_average_interval(second, bootstrap)
+    same = seeds_average_interval({a: e + 1.0 for a, e in first.items()}, bootstrap)  # 3 alike
+    assert (own[1, 0] - own[0, 0]) > 4 * (same[1, 0] - same[0, 0])
 
 
 def test_an_interval_prints_alike_whatever_order_its_products_summed_in() -> None:

@@ -27,6 +27,7 @@ def results(
     selection: dict | None = None,
     curve: list[float] | None = None,
     ms: list[int] = MS,
+    seed: int = 0,
 ) -> Results:
     """A random256 results file whose per-window MPJPE is ``scale`` x HARDNESS."""
     columns = [MS.index(m) for m in ms]
@@ -48,7 +49,7 @@ def results(
             "ms": ms,
             "protocols": {"random256": scores},
             "config": {"model": {"weights": weights}, "data": {"train_subjects": [1, 6, 7, 8, 9]}},
-            **({"step": step, "seed": 0, "row": model} if step else {}),
+            **({"step": step, "seed": seed, "row": model} if step else {}),
             **({"selection": selection} if selection else {}),
         }
     )
@@ -88,7 +89,8 @@ def test_rows_are_ranked_at_1000_ms_with_their_checkpoint_rule(text: str) -> Non
     first = next(line for line in table.splitlines() if line.startswith("| 1 |"))
     assert first.startswith("| 1 | Mine · chosen on S5 (oracle) | chosen on S5 (oracle) | 1 | ")
     at_1000 = 0.9 * np.mean([HARDNESS[a][:, 2].mean() for a in ACTIONS])
-    assert first.split(" | ")[6].startswith(f"{at_1000:.1f} [")
+    assert first.split(" | ")[4] == "—"  # one seed: no spread
+    assert first.split(" | ")[7].startswith(f"{at_1000:.1f} [")
 
 
 def test_printed_rows_stand_under_the_protocol_their_paper_used(text: str) -> None:
@@ -115,6 +117,15 @@ def test_stsgcn_cumulative_table_is_the_mean_up_to_each_horizon(text: str) -> No
         if line.startswith("| STS-GCN (h36_3d_25frames_ckpt): at")
     )
     assert at.split(" | ")[1:] == ["2.0", "4.0", "8.0", "10.0", "14.0", "25.0 |"]
+
+
+def test_a_row_of_several_seeds_gives_their_spread() -> None:
+    text = board(results("Mine", 1.0, step=100, seed=0), results("Mine", 1.1, step=100, seed=1))
+    row = next(line for line in text.splitlines() if line.startswith("| 1 | Mine |"))
+    at_1000 = np.mean([HARDNESS[a][:, 2].mean() for a in ACTIONS])
+    cells = row.split(" | ")
+    assert cells[3:5] == ["2", f"{0.1 * at_1000 / np.sqrt(2):.1f}"]  # two values' sample std
+    assert cells[7].startswith(f"{1.05 * at_1000:.1f} [")  # the seeds' mean
 
 
 def test_the_lesson_on_test_set_selection_is_the_oracles_gain(text: str) -> None:
