@@ -199,7 +199,7 @@ def leaderboard_section(
     if figure:
         lines += [f"![The leaderboard's rows against time, per protocol]({figure})", ""]
     lines += _cumulative_section(board.runs, checkpoint, board.horizon_models)
-    lines += _lessons(average, checkpoint, board.protocols)
+    lines += _lessons(board)
     return lines
 
 
@@ -336,6 +336,29 @@ def _cumulative(curve: np.ndarray, ms: int) -> str:
     return f"{curve[: frame + 1].mean():.1f}" if frame < len(curve) else MISSING
 
 
+def _released_curves(
+    printed: Printed3D,
+    runs: Sequence[Results],
+    checkpoint: dict[str, str],
+    horizon_models: Sequence[Results],
+) -> tuple[list[tuple[str, np.ndarray]], dict[int, np.ndarray]]:
+    """The random256 mean curves of a printed model's released weights: each full-length
+    model by name, and each horizon's own model by its number of frames (the per-horizon
+    models, and each full-length one for its own length)."""
+    full = [
+        (str(r.row), curve)
+        for r in runs
+        if checkpoint.get(str(r.row)) == RELEASED
+        and base_model(str(r.row)) == printed.model
+        and (curve := _mean_curve(r)) is not None
+    ]
+    own: dict[int, np.ndarray] = {len(curve): curve for _, curve in full}
+    for results in horizon_models:
+        if base_model(results.model) == printed.model and (c := _mean_curve(results)) is not None:
+            own[len(c)] = c
+    return full, own
+
+
 def _cumulative_section(
     runs: Sequence[Results], checkpoint: dict[str, str], horizon_models: Sequence[Results]
 ) -> list[str]:
@@ -346,21 +369,7 @@ def _cumulative_section(
     for printed in printed_3d():
         if printed.averaging != "cumulative":
             continue
-        full = [
-            (str(r.row), curve)
-            for r in runs
-            if checkpoint.get(str(r.row)) == RELEASED
-            and base_model(str(r.row)) == printed.model
-            and (curve := _mean_curve(r)) is not None
-        ]
-        # each horizon's own model: the per-horizon ones, and the full-length one for its own
-        own: dict[int, np.ndarray] = {len(curve): curve for _, curve in full}
-        for results in horizon_models:
-            if (
-                base_model(results.model) == printed.model
-                and (c := _mean_curve(results)) is not None
-            ):
-                own[len(c)] = c
+        full, own = _released_curves(printed, runs, checkpoint, horizon_models)
         if not full and not own:
             continue
         horizons = sorted(printed.values)
@@ -396,10 +405,11 @@ def _cumulative_section(
     return lines
 
 
-def _lessons(average: dict, checkpoint: dict[str, str], protocols: Sequence[str]) -> list[str]:
+def _lessons(board: Board) -> list[str]:
     """A few lines computed from the board: how far the window set moves a number, how
     much choosing on the test subject flatters one, how far each released checkpoint is
     from its paper."""
+    average, checkpoint, protocols = board.average, board.checkpoint, board.protocols
     at = {}
     for (p, metric, row), (ms, mean, _, covered) in average.items():
         if metric == "mpjpe" and RANK_MS in ms:
@@ -452,9 +462,31 @@ def _lessons(average: dict, checkpoint: dict[str, str], protocols: Sequence[str]
             ):
                 ours = at[("random256", row)][0]
                 distances.append(f"{row} {ours - printed.values[RANK_MS]:+.1f} mm")
+    for printed in printed_3d():  # as printed: each horizon's own model, cumulative
+        frames = frame_of_ms(RANK_MS) + 1
+        if printed.averaging != "cumulative" or RANK_MS not in printed.values:
+            continue
+        _, own = _released_curves(printed, board.runs, checkpoint, board.horizon_models)
+        if frames in own:
+            ours = float(own[frames].mean())
+            distances.append(
+                f"{printed.model} (its {frames}-frame model, cumulative as printed) "
+                f"{ours - printed.values[RANK_MS]:+.1f} mm"
+            )
     if distances:
         lines.append(
-            "- Released weights against their paper (random256, at the horizon; this data "
-            "has fewer actions than the papers' 15): " + "; ".join(distances) + "."
+            "- Released weights against their paper (random256, at the horizon unless said; "
+            "this data has fewer actions than the papers' 15): " + "; ".join(distances) + "."
+        )
+    printed_models = {printed.model for printed in printed_3d()}
+    unmatched = [
+        row
+        for row in rows
+        if checkpoint.get(row) == RELEASED and base_model(row) not in printed_models
+    ]
+    if unmatched:
+        lines.append(
+            "- Released weights with no printed number in `motionlab/reference/field3d.csv` "
+            "to set beside: " + ", ".join(unmatched) + "."
         )
     return [*lines, ""]

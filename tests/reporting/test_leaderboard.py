@@ -128,6 +128,17 @@ def test_a_row_of_several_seeds_gives_their_spread() -> None:
     assert cells[7].startswith(f"{1.05 * at_1000:.1f} [")  # the seeds' mean
 
 
+def test_a_cumulative_paper_is_met_by_its_own_measure(text: str) -> None:
+    # STS-GCN printed 75.6 at 1000 ms as the mean over 25 frames; the curve 1 ... 25 has 13.0
+    assert "STS-GCN (its 25-frame model, cumulative as printed) -62.6 mm" in text
+
+
+def test_released_weights_without_a_printed_number_are_named() -> None:
+    text = board(results("Nobody's model (w.pth)", weights="w"), results("STARS (s)", weights="w"))
+    assert "no printed number in `motionlab/reference/field3d.csv` to set beside: " in text
+    assert "set beside: Nobody's model (w.pth)." in text  # STARS has its printed row
+
+
 def test_the_lesson_on_test_set_selection_is_the_oracles_gain(text: str) -> None:
     gain = -0.1 * np.mean([HARDNESS[a][:, 2].mean() for a in ACTIONS])
     assert f"Mine {gain:+.1f} mm (random256)" in text
