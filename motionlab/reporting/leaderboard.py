@@ -4,143 +4,42 @@ printed and how.
 The field's codebases score on different windows (8 per action, 256 seeded, every
 window), choose their checkpoint by different rules (the last, on subject 11, on the test
 subject itself) and some average the error over every predicted frame instead of taking
-it at the horizon. Here every model, released weights and runs trained here alike, is
-scored on the same windows with the same MPJPE and bootstrap intervals, under each
-protocol; each row says how its checkpoint was chosen, and the papers' printed numbers
-(``motionlab/reference/field3d.csv``) stand beside them as labelled reference rows, under
-the protocol, rule and averaging their paper used.
+it at the horizon. Here every row of the :class:`~.board.Board` is set out per protocol
+with its interval, how its checkpoint was chosen and which neighbours' order the paired
+intervals resolve; the papers' printed numbers (``motionlab/reference/field3d.csv``)
+stand beside them as labelled reference rows, under the protocol, rule and averaging
+their paper used; STS-GCN's cumulative table is reproduced; and a few lessons are
+computed from it all.
 """
 
 from __future__ import annotations
 
-import statistics
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
 
 import numpy as np
 
-from motionlab.data.h36m import HELD_OUT_SUBJECT
-from motionlab.data.window_draws import PROTOCOLS
 from motionlab.evaluation.intervals import Bootstrap
-from motionlab.evaluation.results import SELECTION_TITLES, SYNTHETIC, paper_row
+from motionlab.evaluation.results import SELECTION_TITLES
 from motionlab.evaluation.schema import Results
 from motionlab.evaluation.scoring import frame_of_ms
 from motionlab.reference import Printed3D, printed_3d
-from motionlab.reporting.across_protocols import (
-    averages,
-    gather_protocols,
-    paired_average,
-    per_window_views,
+from motionlab.reporting.across_protocols import paired_average
+from motionlab.reporting.board import (
+    PRINTED_RULE,
+    RANK_MS,
+    RELEASED,
+    SHOWN_MS,
+    Board,
+    base_model,
+    rank_ms,
+    ranked_rows,
+    seed_spread,
 )
 from motionlab.reporting.cells import MISSING
 from motionlab.reporting.markdown import markdown_table
 
-#: The horizons the leaderboard shows, and the one it ranks at (the field's longest).
-SHOWN_MS: tuple[int, ...] = (80, 400, 1000)
-RANK_MS = 1000
-#: How the checkpoint of each kind of row was chosen.
-RELEASED = "released weights"
-NOTHING_TRAINED = "nothing trained"
-LAST_WITH_S11 = "last (S11 trained on)"
-#: A run that held S11 out but was not scored under the other rules.
-LAST_HELD_OUT = "last (S11 held out, not scored)"
-#: What a printed row's selection rule means.
-PRINTED_RULE = {**SELECTION_TITLES, "test": "chosen on S5 (test)", "": MISSING}
 
-
-@dataclass(frozen=True)
-class Entry:
-    """A leaderboard row: its name and how its checkpoint was chosen."""
-
-    name: str
-    checkpoint: str
-
-
-def entry_of(results: Results) -> Entry:
-    """The row a results file stands in: released weights under the model's name (which
-    names the weights file), a baseline under its row, a trained run under its report
-    entry and, where the run chose among its checkpoints, the rule."""
-    if released(results):
-        return Entry(results.model, RELEASED)
-    if not results.step:
-        return Entry(paper_row(results), NOTHING_TRAINED)
-    row = paper_row(results).removesuffix(SYNTHETIC)  # marked again once renamed
-    if results.selection:
-        title = str(results.selection.get("title") or results.selection.get("rule"))
-        return Entry(f"{row} · {title}", title)
-    subjects = ((results.config or {}).get("data") or {}).get("train_subjects")
-    held_out = subjects is not None and HELD_OUT_SUBJECT not in subjects
-    return Entry(row, LAST_HELD_OUT if held_out else LAST_WITH_S11)
-
-
-def released(results: Results) -> bool:
-    """Weights trained elsewhere, scored here (nothing trained by motionlab)."""
-    return not results.step and bool(((results.config or {}).get("model") or {}).get("weights"))
-
-
-def per_horizon(results: Results) -> bool:
-    """Released weights of a model trained for a shorter horizon than the board's (one of
-    STS-GCN's models per output length), scored on its own frames only: read by the
-    cumulative table, not ranked."""
-    return released(results) and max(results.ms) < RANK_MS
-
-
-def leaderboard_only(results: Results) -> bool:
-    """Results the leaderboard reads and the report's other sections leave out: a run's
-    results under a rule its ``select=`` did not name, and per-horizon models."""
-    other_rule = bool(results.selection) and not results.selection.get("headline", True)
-    return other_rule or per_horizon(results)
-
-
-def base_model(name: str) -> str:
-    """A released row's model without its weights file: ``siMLPe (h36m_model_2023.pth)``
-    -> ``siMLPe``, the name its paper's printed row goes by."""
-    return name.rsplit(" (", 1)[0]
-
-
-def _fmt(mean: float, bounds: np.ndarray | None) -> str:
-    if bounds is None:
-        return f"{mean:.1f}"
-    return f"{mean:.1f} [{bounds[0]:.1f}, {bounds[1]:.1f}]"
-
-
-@dataclass(frozen=True)
-class Board:
-    """What the leaderboard is made of: every row's per-action cells and averages, by
-    ``(protocol, metric, row)``, how each row's checkpoint was chosen and its seeds."""
-
-    runs: list[Results]  # renamed to their board rows; per-horizon models apart
-    horizon_models: list[Results]
-    cells: dict
-    average: dict  # (protocol, metric, row) -> (ms, mean, interval, actions)
-    checkpoint: dict[str, str]
-    seeds: dict[str, set[int]]
-    protocols: list[str]  # those with a 3D error, in the order reports list them
-
-
-def board_of(runs: Sequence[Results], bootstrap: Bootstrap) -> Board | None:
-    """The board of every run that kept per-window errors (None when none has a 3D error
-    under any protocol)."""
-    horizon_models = [r for r in runs if per_horizon(r)]
-    renamed, checkpoint, seeds = [], {}, {}
-    for results in (r for r in runs if not per_horizon(r)):
-        entry = entry_of(results)
-        results = replace(results, row=entry.name)
-        name = paper_row(results)  # the name the protocol cells go by
-        renamed.append(results)
-        checkpoint[name] = entry.checkpoint
-        seeds.setdefault(name, set()).add(results.seed)
-    cells = gather_protocols(renamed)
-    average = averages(cells, bootstrap)
-    protocols = [p for p in PROTOCOLS if any(k[:2] == (p, "mpjpe") for k in average)]
-    if not protocols:
-        return None
-    return Board(renamed, horizon_models, cells, average, checkpoint, seeds, protocols)
-
-
-def leaderboard_section(
-    board: Board | None, bootstrap: Bootstrap, figure: str | None = None
-) -> list[str]:
+def leaderboard_section(board: Board | None, figure: str | None = None) -> list[str]:
     """The leaderboard's markdown: per protocol, every row's MPJPE (and Euler error where
     it has one) at :data:`SHOWN_MS` ranked at :data:`RANK_MS`, with which neighbours the
     paired intervals resolve; the printed rows beside; whether the order changes between
@@ -194,57 +93,13 @@ def leaderboard_section(
                 rows.append(_printed_row(printed))
         lines += [f"### {protocol}: average over {len(covered)} actions", ""]
         lines += [*markdown_table(header, rows), ""]
-        lines += _neighbours(ranked, average, board.cells, protocol, bootstrap)
+        lines += _neighbours(ranked, average, board.cells, protocol, board.bootstrap)
     lines += _order_lines(orders)
     if figure:
         lines += [f"![The leaderboard's rows against time, per protocol]({figure})", ""]
     lines += _cumulative_section(board.runs, checkpoint, board.horizon_models)
     lines += _lessons(board)
     return lines
-
-
-def rank_ms(average: dict, protocol: str) -> int | None:
-    """The horizon a protocol's rows are ranked at: :data:`RANK_MS`, or the longest one
-    every row has where some forecast less (None: no row in 3D)."""
-    horizons = [
-        set(ms)
-        for (p, metric, _), (ms, *_) in average.items()
-        if (p, metric) == (protocol, "mpjpe")
-    ]
-    common = set.intersection(*horizons) if horizons else set()
-    return RANK_MS if RANK_MS in common else max(common, default=None)
-
-
-def seed_spread(
-    runs: Sequence[Results], protocol: str, row: str, actions: frozenset[str], ms: int | None
-) -> float | None:
-    """The sample std, over a row's seeds, of each seed's MPJPE at ``ms`` averaged over
-    ``actions`` (the spread a reader compares a gap between rows with); None for a row
-    with fewer than two seeds that score all of them."""
-    values = []
-    for results in runs:
-        if paper_row(results) != row or ms not in results.ms:
-            continue
-        errors = per_window_views(results).get(protocol, {}).get("mpjpe", {})
-        if not actions <= set(errors):
-            continue
-        column = list(results.ms).index(ms)
-        values.append(float(np.mean([errors[a][:, column].mean() for a in sorted(actions)])))
-    return statistics.stdev(values) if len(values) > 1 else None
-
-
-def ranked_rows(average: dict, protocol: str) -> list[tuple[str, float, frozenset]]:
-    """(row, MPJPE at :func:`rank_ms`, actions) of the rows over the protocol's largest
-    action set, best first."""
-    at = rank_ms(average, protocol)
-    found = []
-    for (p, metric, row), (ms, mean, _, covered) in average.items():
-        if p == protocol and metric == "mpjpe" and at in ms:
-            found.append((row, float(mean[ms.index(at)]), covered))
-    if not found:
-        return []
-    largest = max((c for *_, c in found), key=lambda c: (len(c), sorted(c)))
-    return sorted((f for f in found if f[2] == largest), key=lambda f: (f[1], f[0]))
 
 
 def _cells(average: dict, protocol: str, metric: str, row: str) -> list[str]:

@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 
 from motionlab.evaluation.results import SELECTION_TITLES
 from motionlab.reference import printed_3d
-from motionlab.reporting.leaderboard import NOTHING_TRAINED, RELEASED, Board, ranked_rows
+from motionlab.reporting.board import NOTHING_TRAINED, RELEASED, Board, ranked_rows
 
 #: The line of a row by how its checkpoint was chosen; any other (a trained run) dashed.
 LINE_STYLE = {RELEASED: "-", NOTHING_TRAINED: ":", SELECTION_TITLES["test"]: "-."}

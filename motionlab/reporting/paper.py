@@ -23,6 +23,7 @@ from motionlab.evaluation.results import paper_row
 from motionlab.evaluation.schema import Results, ResultsError, read_results
 from motionlab.reference import PAPER_MS, published, table_layout
 from motionlab.reporting.across_protocols import plot_protocol_averages, protocol_sections
+from motionlab.reporting.board import board_of, leaderboard_only
 from motionlab.reporting.cells import (
     CSV_HEADER,
     MISSING,
@@ -37,7 +38,7 @@ from motionlab.reporting.cells import (
 from motionlab.reporting.entries import labelled
 from motionlab.reporting.far_cells import budget_section, differences_section
 from motionlab.reporting.figures import plot_error_curves, plot_training_curves
-from motionlab.reporting.leaderboard import board_of, leaderboard_only, leaderboard_section
+from motionlab.reporting.leaderboard import leaderboard_section
 from motionlab.reporting.leaderboard_figure import plot_leaderboard
 from motionlab.reporting.markdown import markdown_table
 from motionlab.reporting.summary import data_of, precision_section, summary_section
@@ -277,9 +278,7 @@ def write_report(
         "",
         *protocol_lines,
         *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
-        *leaderboard_section(
-            board, bootstrap or Bootstrap(), link(board_figure) if board_figure else None
-        ),
+        *leaderboard_section(board, link(board_figure) if board_figure else None),
         *curves_section(training, {m: link(f) for m, f in training_figures.items()}),
         *runs_section(runs, folder),
     ]

@@ -9,7 +9,8 @@ import pytest
 
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.schema import Results
-from motionlab.reporting.leaderboard import board_of, leaderboard_only, leaderboard_section
+from motionlab.reporting.board import board_of, leaderboard_only
+from motionlab.reporting.leaderboard import leaderboard_section
 
 MS = [80, 400, 1000]
 ACTIONS = ("walking", "eating")
@@ -56,8 +57,7 @@ def results(
 
 
 def board(*runs: Results) -> str:
-    bootstrap = Bootstrap(resamples=200)
-    return "\n".join(leaderboard_section(board_of(runs, bootstrap), bootstrap))
+    return "\n".join(leaderboard_section(board_of(runs, Bootstrap(resamples=200))))
 
 
 @pytest.fixture(scope="module")
