@@ -31,8 +31,6 @@ RANK_MS = 1000
 RELEASED = "released weights"
 NOTHING_TRAINED = "nothing trained"
 LAST_WITH_S11 = "last (S11 trained on)"
-#: A run that held S11 out but was not scored under the other rules.
-LAST_HELD_OUT = "last (S11 held out, not scored)"
 #: What a printed row's selection rule means.
 PRINTED_RULE = {**SELECTION_TITLES, "test": "chosen on S5 (test)", "": MISSING}
 
@@ -48,7 +46,8 @@ class Entry:
 def entry_of(results: Results) -> Entry:
     """The row a results file stands in: released weights under the model's name (which
     names the weights file), a baseline under its row, a trained run under its report
-    entry and, where the run chose among its checkpoints, the rule."""
+    entry and, where the run held S11 out, the rule its checkpoint was chosen by (a run
+    scored at its last checkpoint only joins the other seeds' last)."""
     if released(results):
         return Entry(results.model, RELEASED)
     if not results.step:
@@ -58,8 +57,9 @@ def entry_of(results: Results) -> Entry:
         title = str(results.selection.get("title") or results.selection.get("rule"))
         return Entry(f"{row} · {title}", title)
     subjects = ((results.config or {}).get("data") or {}).get("train_subjects")
-    held_out = subjects is not None and HELD_OUT_SUBJECT not in subjects
-    return Entry(row, LAST_HELD_OUT if held_out else LAST_WITH_S11)
+    if subjects is not None and HELD_OUT_SUBJECT not in subjects:
+        return Entry(f"{row} · {SELECTION_TITLES['last']}", SELECTION_TITLES["last"])
+    return Entry(row, LAST_WITH_S11)
 
 
 def released(results: Results) -> bool:

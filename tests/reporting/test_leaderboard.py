@@ -121,7 +121,7 @@ def test_stsgcn_cumulative_table_is_the_mean_up_to_each_horizon(text: str) -> No
 
 def test_a_row_of_several_seeds_gives_their_spread() -> None:
     text = board(results("Mine", 1.0, step=100, seed=0), results("Mine", 1.1, step=100, seed=1))
-    row = next(line for line in text.splitlines() if line.startswith("| 1 | Mine |"))
+    row = next(line for line in text.splitlines() if line.startswith("| 1 | Mine · last |"))
     at_1000 = np.mean([HARDNESS[a][:, 2].mean() for a in ACTIONS])
     cells = row.split(" | ")
     assert cells[3:5] == ["2", f"{0.1 * at_1000 / np.sqrt(2):.1f}"]  # two values' sample std
@@ -131,6 +131,22 @@ def test_a_row_of_several_seeds_gives_their_spread() -> None:
 def test_a_cumulative_paper_is_met_by_its_own_measure(text: str) -> None:
     # STS-GCN printed 75.6 at 1000 ms as the mean over 25 frames; the curve 1 ... 25 has 13.0
     assert "STS-GCN (its 25-frame model, cumulative as printed) -62.6 mm" in text
+
+
+def test_a_held_out_run_scored_at_its_last_checkpoint_joins_the_other_seeds_last() -> None:
+    last = {"rule": "last", "title": "last", "headline": False}
+    s11 = {"rule": "s11", "title": "chosen on S11", "headline": True}
+    text = board(
+        results("Mine", 1.0, step=100, seed=0),  # held out, no other rule scored
+        results("Mine", 1.1, step=100, seed=1, selection=last),
+        results("Mine", 0.9, step=100, seed=1, selection=s11),
+    )
+    rows = {
+        cells[1]: cells[2:4]
+        for line in text.splitlines()
+        if line.startswith("| ") and line[2].isdigit() and (cells := line.split(" | "))
+    }
+    assert rows == {"Mine · chosen on S11": ["chosen on S11", "1"], "Mine · last": ["last", "2"]}
 
 
 def test_released_weights_without_a_printed_number_are_named() -> None:
