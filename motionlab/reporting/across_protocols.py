@@ -29,6 +29,7 @@ from motionlab.evaluation.schema import Results
 from motionlab.reporting.cells import MISSING
 from motionlab.reporting.field3d import METRIC as FIELD_METRIC
 from motionlab.reporting.field3d import field_section
+from motionlab.reporting.figures import finish_time_panels
 from motionlab.reporting.markdown import markdown_table
 
 log = logging.getLogger(__name__)
@@ -322,16 +323,14 @@ def plot_protocol_averages(average: dict, path: Path) -> Path | None:
             colour = palette(k % palette.N)
             axis.plot(ms, mean, marker="o", markersize=3, label=row, color=colour)
             axis.fill_between(ms, bounds[0], bounds[1], color=colour, alpha=0.18, linewidth=0)
-        axis.set_title(protocol)
-        axis.set_xlabel("ms after the last observed frame")
-        axis.grid(alpha=0.3)
-    axes[0][0].set_ylabel("average Euler-angle error")
-    legend = {}
-    for axis in axes[0]:  # every row once, whichever panels it appears in
-        for handle, label in zip(*axis.get_legend_handles_labels(), strict=True):
-            legend.setdefault(label, handle)
-    figure.legend(legend.values(), legend.keys(), fontsize=7, loc="center right")
-    figure.suptitle("Error vs time per protocol (bands: 95% intervals)")
-    figure.tight_layout(rect=(0, 0, 0.84, 1))
+    finish_time_panels(
+        figure,
+        axes[0],
+        protocols,
+        "average Euler-angle error",
+        "Error vs time per protocol (bands: 95% intervals)",
+        legend_size=7,
+        legend_width=0.16,
+    )
     figure.savefig(path, dpi=110, metadata={"Software": None})
     return path

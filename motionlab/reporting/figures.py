@@ -8,11 +8,38 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 
 from motionlab.data.h36m import FRAME_MS
+
+
+def finish_time_panels(
+    figure: Figure,
+    axes: Sequence[Any],
+    titles: Sequence[str],
+    ylabel: str,
+    title: str,
+    legend_size: float,
+    legend_width: float,
+) -> None:
+    """Panels of error against time side by side: each titled, one y label, and one legend
+    at the figure's right edge (``legend_width`` of it) naming the lines of every panel
+    once, so a row drawn in some panels only is still named."""
+    for axis, name in zip(axes, titles, strict=True):
+        axis.set_title(name)
+        axis.set_xlabel("ms after the last observed frame")
+        axis.grid(alpha=0.3)
+    axes[0].set_ylabel(ylabel)
+    legend: dict[str, Any] = {}
+    for axis in axes:
+        for handle, label in zip(*axis.get_legend_handles_labels(), strict=True):
+            legend.setdefault(label, handle)
+    figure.legend(legend.values(), legend.keys(), fontsize=legend_size, loc="center right")
+    figure.suptitle(title)
+    figure.tight_layout(rect=(0, 0, 1 - legend_width, 1))
 
 
 def plot_error_curves(

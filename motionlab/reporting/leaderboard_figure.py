@@ -19,6 +19,7 @@ from matplotlib.figure import Figure
 from motionlab.evaluation.results import SELECTION_TITLES
 from motionlab.reference import printed_3d
 from motionlab.reporting.board import NOTHING_TRAINED, RELEASED, Board, ranked_rows
+from motionlab.reporting.figures import finish_time_panels
 
 #: The line of a row by how its checkpoint was chosen; any other (a trained run) dashed.
 LINE_STYLE = {RELEASED: "-", NOTHING_TRAINED: ":", SELECTION_TITLES["test"]: "-."}
@@ -63,15 +64,13 @@ def leaderboard_figure(board: Board) -> Figure:
                 color="black",  # printed, not scored here
                 label=f"{reference.model} (printed, {protocol})",
             )
-        axis.set_title(protocol)
-        axis.set_xlabel("ms after the last observed frame")
-        axis.grid(alpha=0.3)
-    axes[0][0].set_ylabel("MPJPE (mm), average over actions")
-    legend = {}
-    for axis in axes[0]:  # every row once, whichever panels it appears in
-        for handle, label in zip(*axis.get_legend_handles_labels(), strict=True):
-            legend.setdefault(label, handle)
-    figure.legend(legend.values(), legend.keys(), fontsize=6.5, loc="center right")
-    figure.suptitle("The leaderboard against time (bands: 95% intervals)")
-    figure.tight_layout(rect=(0, 0, 0.8, 1))
+    finish_time_panels(
+        figure,
+        axes[0],
+        board.protocols,
+        "MPJPE (mm), average over actions",
+        "The leaderboard against time (bands: 95% intervals)",
+        legend_size=6.5,
+        legend_width=0.2,
+    )
     return figure
