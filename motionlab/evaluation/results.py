@@ -4,6 +4,7 @@ to, and the step every command ends with (tables printed, files written through
 
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
 from motionlab.evaluation.metrics import METRIC_REGISTRY
@@ -20,6 +21,19 @@ ROW_OF_MODEL = {
 #: How results and reports title each checkpoint rule of a run that held subject 11 out
 #: (motionlab.training.selection).
 SELECTION_TITLES = {"last": "last", "s11": "chosen on S11", "test": "chosen on S5 (oracle)"}
+#: The file of such a run's folder (and of its record) that keeps every kept checkpoint's
+#: criterion on subject 11 and on subject 5: step, s11, s5.
+SCORES_FILE = "selection.csv"
+
+
+def read_selection_scores(path: Path) -> list[tuple[int, float, float]]:
+    """(step, criterion on S11, criterion on S5) of each checkpoint a ``selection.csv``
+    lists, by step."""
+    with path.open(newline="") as handle:
+        rows = list(csv.reader(handle))[1:]
+    return sorted((int(step), float(s11), float(s5)) for step, s11, s5 in rows)
+
+
 #: What a row trained or scored on synthetic data is marked with.
 SYNTHETIC = " (synthetic data)"
 

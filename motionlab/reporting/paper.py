@@ -41,6 +41,7 @@ from motionlab.reporting.figures import plot_error_curves, plot_training_curves
 from motionlab.reporting.leaderboard import leaderboard_section
 from motionlab.reporting.leaderboard_figure import plot_leaderboard
 from motionlab.reporting.markdown import markdown_table
+from motionlab.reporting.selection_figure import plot_selection
 from motionlab.reporting.summary import data_of, precision_section, summary_section
 from motionlab.reporting.training_curves import (
     SHOWN_METRICS,
@@ -223,8 +224,9 @@ def write_report(
 ) -> list[Path]:
     """report.md (or ``markdown_path``), report.csv and figure3.png of every run below
     ``folder``, and for the runs that kept per-window errors protocols.csv and
-    protocols.png (every protocol with intervals), and for those with a 3D error
-    leaderboard.png; a ``notes.md`` in ``folder`` is included as the report's prose."""
+    protocols.png (every protocol with intervals), for those with a 3D error
+    leaderboard.png, and for runs that held S11 out selection.png; a ``notes.md`` in
+    ``folder`` is included as the report's prose."""
     runs = find_results(folder)
     if not runs:
         raise ResultsError(
@@ -268,6 +270,8 @@ def write_report(
     board = board_of(everything, bootstrap or Bootstrap())
     board_figure = plot_leaderboard(board, out / "leaderboard.png") if board else None
     written += [board_figure] if board_figure else []
+    selection = plot_selection(runs, out / "selection.png")
+    written += [selection] if selection else []
 
     extra = [
         *differences_section(runs, compared),
@@ -279,6 +283,11 @@ def write_report(
         *protocol_lines,
         *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
         *leaderboard_section(board, link(board_figure) if board_figure else None),
+        *(
+            [f"![How each run that held S11 out chose its checkpoint]({link(selection)})", ""]
+            if selection
+            else []
+        ),
         *curves_section(training, {m: link(f) for m, f in training_figures.items()}),
         *runs_section(runs, folder),
     ]

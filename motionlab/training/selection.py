@@ -31,7 +31,7 @@ from motionlab.data.dataset import MotionData
 from motionlab.data.h36m import FRAME_MS, HELD_OUT_SUBJECT, TEST_SUBJECT
 from motionlab.errors import ConfigError
 from motionlab.evaluation.forecast import protocol_forecaster
-from motionlab.evaluation.results import SELECTION_TITLES
+from motionlab.evaluation.results import SCORES_FILE, SELECTION_TITLES
 from motionlab.evaluation.scoring import REPORT_MS, frame_of_ms, window_errors
 from motionlab.models.contract import device_of
 from motionlab.models.weights import read_state_dict
@@ -42,8 +42,6 @@ RULES: tuple[str, ...] = ("last", "s11", "test")
 TITLES = SELECTION_TITLES
 #: The draw whose windows the criterion is computed on.
 CRITERION_PROTOCOL = "random256"
-#: The file of a run folder that keeps every checkpoint's two scores.
-SCORES_FILE = "selection.csv"
 #: The folder of a run (and of its record) that holds the results under the other rules,
 #: ``selection/<rule>/results.json``.
 SELECTION_FOLDER = "selection"
