@@ -23,7 +23,7 @@ from omegaconf import DictConfig, OmegaConf
 from motionlab.config.checks import TRAIN_RULES, check
 from motionlab.config.resume import checkpoint_and_run, resumed, started_as
 from motionlab.config.rows import row_of
-from motionlab.evaluation.results import print_and_write
+from motionlab.evaluation.results import SCORES_FILE, SELECTION_FOLDER, print_and_write
 from motionlab.evaluation.runner import Evaluation
 from motionlab.evaluation.schema import Results
 from motionlab.evaluation.validation_file import FILE as VALIDATION_FILE
@@ -44,8 +44,6 @@ from motionlab.training.segments import RunSegments
 from motionlab.training.selection import (
     CRITERION,
     RULES,
-    SCORES_FILE,
-    SELECTION_FOLDER,
     TITLES,
     chosen,
     kept_checkpoints,

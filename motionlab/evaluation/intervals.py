@@ -11,7 +11,10 @@ replicate's mean is one matrix product, for 8 windows or 4,000.
 The percentile bootstrap is narrow for very small samples: at the official protocol's 8
 windows per action its "95%" intervals cover the true mean of skewed error samples about
 85% of the time (``tests/evaluation/test_intervals.py`` measures it); at 64 windows and more, about
-95%. Read 8-window intervals as a lower bound on the uncertainty.
+95%. Read 8-window intervals as a lower bound on the uncertainty. The same holds for seeds:
+a row of 3 seeds has 10 distinct draws of them, and the bootstrap's variance of their
+mean is (n - 1) / n = 2/3 of the usual s^2 / n, so the seed part of its interval is
+narrow too.
 """
 
 from __future__ import annotations
@@ -106,60 +109,83 @@ def seeds_interval(
     return percentile_interval(replicates, bootstrap.level)
 
 
-def seeds_average_interval(
-    per_action: Mapping[str, np.ndarray], bootstrap: Bootstrap
-) -> np.ndarray:
-    """Interval of the average over actions of a row of several seeds, seeds and windows
-    together: {action: (seeds, windows, ...)} -> (2, ...). Each replicate resamples each
+@dataclass(frozen=True)
+class Seeded:
+    """One action's errors of a row's seeds, (seeds, windows, ...), and which seed each is
+    (the runs' seed numbers, in the same order)."""
+
+    errors: np.ndarray
+    seeds: tuple[int | None, ...]
+
+
+def seeds_average_interval(per_action: Mapping[str, Seeded], bootstrap: Bootstrap) -> np.ndarray:
+    """Interval of the average over actions of a row of one or several seeds, seeds and
+    windows together: {action: Seeded} -> (2, ...). Each replicate resamples each
     action's windows (the same resample for every seed, as in :func:`seeds_interval`) and
-    picks the seeds with replacement once for all actions, since a seed is one trained
-    model. One seed gives :func:`average_interval` of its windows."""
+    draws the seeds with replacement (:func:`seed_draws`). One seed gives
+    :func:`average_interval` of its windows."""
     weights = _window_weights(per_action, bootstrap)
-    replicates = _average_replicates(per_action, weights, _seed_picks(per_action, bootstrap, 0))
+    replicates = _average_replicates(per_action, weights, seed_draws(per_action, bootstrap))
     return percentile_interval(replicates, bootstrap.level)
 
 
 def paired_seeds_average_interval(
-    first: Mapping[str, np.ndarray], second: Mapping[str, np.ndarray], bootstrap: Bootstrap
+    first: Mapping[str, Seeded], second: Mapping[str, Seeded], bootstrap: Bootstrap
 ) -> np.ndarray:
-    """Interval of the average over actions of ``second`` minus ``first`` (two rows scored
-    on the same windows, {action: (seeds, windows, ...)} each): each replicate resamples
-    each action's windows once for both rows, and picks each row's seeds with
-    replacement on its own (the rows' seeds are different models, not pairs). One seed
-    each gives :func:`average_interval` of the window-by-window differences."""
+    """Interval of the average over actions of ``second`` minus ``first``, two rows scored
+    on the same windows: each replicate resamples each action's windows once for both
+    rows and draws each row's seeds by :func:`seed_draws`, so rows of the same seeds are
+    paired seed by seed and rows of other seeds are drawn apart. One seed each gives
+    :func:`average_interval` of the window-by-window differences."""
     weights = _window_weights(first, bootstrap)
     replicates = _average_replicates(
-        second, weights, _seed_picks(second, bootstrap, 1)
-    ) - _average_replicates(first, weights, _seed_picks(first, bootstrap, 0))
+        second, weights, seed_draws(second, bootstrap)
+    ) - _average_replicates(first, weights, seed_draws(first, bootstrap))
     return percentile_interval(replicates, bootstrap.level)
 
 
+def seed_draws(per_action: Mapping[str, Seeded], bootstrap: Bootstrap) -> dict[str, np.ndarray]:
+    """Per action, (resamples, seeds): which of its seeds each replicate takes, with
+    replacement (all zeros for one seed).
+
+    The stream is keyed by the seeds themselves. Where every action holds the same seeds,
+    each is one trained model across all actions, so every action gets the same draws.
+    Two rows of the same seeds (one run's checkpoints under two rules; two models trained
+    from the same seeds, which see the same batches) draw alike, so their difference is
+    paired seed by seed; rows of other seeds draw apart. Where the actions hold different
+    seeds (runs that cover different actions), each action draws on its own.
+    """
+    shared = len({cell.seeds for cell in per_action.values()}) == 1
+    draws = {}
+    for action, cell in per_action.items():
+        name = "seeds " + ",".join(map(str, cell.seeds)) + ("" if shared else f" of {action}")
+        count = len(cell.seeds)
+        draws[action] = bootstrap.rng(name).integers(0, count, size=(bootstrap.resamples, count))
+    return draws
+
+
 def _window_weights(
-    per_action: Mapping[str, np.ndarray], bootstrap: Bootstrap
+    per_action: Mapping[str, Seeded], bootstrap: Bootstrap
 ) -> dict[str, np.ndarray]:
     """Each action's resample weights (resamples, windows), from the action's own stream."""
     return {
-        a: resample_weights(e.shape[1], bootstrap, bootstrap.rng(a)) for a, e in per_action.items()
+        a: resample_weights(cell.errors.shape[1], bootstrap, bootstrap.rng(a))
+        for a, cell in per_action.items()
     }
 
 
-def _seed_picks(per_action: Mapping[str, np.ndarray], bootstrap: Bootstrap, row: int) -> np.ndarray:
-    """(resamples, seeds): the seeds each replicate takes, with replacement (all zeros for
-    one seed); ``row`` keeps two rows' picks apart."""
-    seeds = {e.shape[0] for e in per_action.values()}
-    if len(seeds) != 1:
-        raise ValueError(f"every action needs the same seeds, got counts {sorted(seeds)}")
-    (count,) = seeds
-    return bootstrap.rng(f"seeds {row}").integers(0, count, size=(bootstrap.resamples, count))
-
-
 def _average_replicates(
-    per_action: Mapping[str, np.ndarray], weights: Mapping[str, np.ndarray], picked: np.ndarray
+    per_action: Mapping[str, Seeded],
+    weights: Mapping[str, np.ndarray],
+    draws: Mapping[str, np.ndarray],
 ) -> np.ndarray:
-    """(resamples, ...): each replicate's average over actions of its picked seeds' means."""
+    """(resamples, ...): each replicate's average over actions of its drawn seeds' means."""
     replicates = []
-    for action, errors in per_action.items():
-        means = np.einsum("rw,sw...->sr...", weights[action], errors)  # (seeds, resamples, ...)
+    for action, cell in per_action.items():
+        means = np.einsum(
+            "rw,sw...->sr...", weights[action], cell.errors
+        )  # (seeds, resamples, ...)
+        picked = draws[action]
         replicates.append(means[picked, np.arange(len(picked))[:, None]].mean(axis=1))
     return np.mean(replicates, axis=0)
 

@@ -24,6 +24,9 @@ SELECTION_TITLES = {"last": "last", "s11": "chosen on S11", "test": "chosen on S
 #: The file of such a run's folder (and of its record) that keeps every kept checkpoint's
 #: criterion on subject 11 and on subject 5: step, s11, s5.
 SCORES_FILE = "selection.csv"
+#: The folder of such a run (and of its record) that holds its results under the rules
+#: its ``select=`` did not name: ``selection/<rule>/results.json``.
+SELECTION_FOLDER = "selection"
 
 
 def read_selection_scores(path: Path) -> list[tuple[int, float, float]]:

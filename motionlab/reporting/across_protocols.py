@@ -18,6 +18,7 @@ import numpy as np
 from motionlab.data.window_draws import PROTOCOLS
 from motionlab.evaluation.intervals import (
     Bootstrap,
+    Seeded,
     mean_interval,
     paired_seeds_average_interval,
     seeds_average_interval,
@@ -45,6 +46,7 @@ class ProtocolCell:
     action: str
     ms: list[int]
     per_seed: list[np.ndarray] = field(default_factory=list)  # (windows, len(ms)) each
+    seeds: list[int | None] = field(default_factory=list)  # which seed each is
 
     def mean(self) -> np.ndarray:
         return np.mean([e.mean(axis=0) for e in self.per_seed], axis=0)
@@ -59,9 +61,16 @@ class ProtocolCell:
         """Per-window errors averaged over seeds (the windows are the same for every seed)."""
         return np.mean(self.per_seed, axis=0)
 
-    def seeds(self) -> np.ndarray:
-        """(seeds, windows, len(ms)): each seed's per-window errors."""
-        return np.stack(self.per_seed)
+    def seeded(self) -> Seeded:
+        """Each seed's per-window errors, (seeds, windows, len(ms)), in seed order."""
+        order = sorted(range(len(self.per_seed)), key=lambda k: _seed_key(self.seeds[k]))
+        return Seeded(
+            np.stack([self.per_seed[k] for k in order]), tuple(self.seeds[k] for k in order)
+        )
+
+
+def _seed_key(seed: int | None) -> tuple[bool, int]:
+    return (seed is None, seed or 0)
 
 
 def per_window_views(results: Results) -> dict[str, dict[str, dict[str, np.ndarray]]]:
@@ -102,6 +111,7 @@ def gather_protocols(runs: Sequence[Results]) -> dict[tuple[str, str, str, str],
                         )
                         continue
                     cell.per_seed.append(errors)
+                    cell.seeds.append(results.seed)
     return cells
 
 
@@ -114,26 +124,16 @@ def averages(
 ) -> dict[tuple[str, str, str], tuple[list[int], np.ndarray, np.ndarray, int]]:
     """{(protocol, metric, row): (ms, mean, interval, actions)} over the actions each row
     has; the interval resamples windows within each action and, for a row of several
-    seeds, the seeds (:func:`_by_seed`)."""
+    seeds, the seeds (:func:`~motionlab.evaluation.intervals.seed_draws`)."""
     grouped: dict[tuple[str, str, str], list[ProtocolCell]] = defaultdict(list)
     for (protocol, metric, row, _action), cell in sorted(cells.items()):
         grouped[(protocol, metric, row)].append(cell)
     out = {}
     for key, group in grouped.items():
         mean = np.mean([c.mean() for c in group], axis=0)
-        bounds = seeds_average_interval(_by_seed(group), bootstrap)
+        bounds = seeds_average_interval({c.action: c.seeded() for c in group}, bootstrap)
         out[key] = (group[0].ms, mean, bounds, frozenset(c.action for c in group))
     return out
-
-
-def _by_seed(group: Sequence[ProtocolCell]) -> dict[str, np.ndarray]:
-    """{action: (seeds, windows, ms)} of one row's cells. A row's k-th seed is its k-th run
-    in every action, so the seeds are resampled as models; where the actions hold
-    different numbers of seeds (runs that cover different actions) there is no such
-    pairing, and each action's seeds are averaged into one."""
-    if len({len(c.per_seed) for c in group}) == 1:
-        return {c.action: c.seeds() for c in group}
-    return {c.action: c.windows()[None] for c in group}
 
 
 def protocol_sections(
@@ -151,7 +151,8 @@ def protocol_sections(
         "",
         f"Each cell: mean [95% interval]; {bootstrap.describe()['method']}, "
         f"{bootstrap.resamples} resamples, seed {bootstrap.seed}; several seeds: seeds "
-        "and windows resampled together; averages: windows resampled within each action.",
+        "and windows resampled together; averages: windows resampled within each action, "
+        "and several seeds drawn as whole models, the same seeds in every action.",
         "",
     ]
     csv_rows = [["protocol", "metric", "row", "action", "ms", "mean", "low", "high", "runs"]]
@@ -215,17 +216,19 @@ def paired_average(
     bootstrap: Bootstrap,
 ) -> tuple[np.ndarray, np.ndarray] | None:  # fmt: skip
     """The average over ``actions`` of ``rows[1]`` minus ``rows[0]``, window by window, and
-    its interval with each action's windows resampled together for both rows and each
-    row's seeds resampled on their own: (ms,), (2, ms); None where an action's windows or
-    horizons differ between them."""
+    its interval with each action's windows resampled together for both rows and their
+    seeds drawn by :func:`~motionlab.evaluation.intervals.seed_draws` (alike for rows of
+    the same seeds): (ms,), (2, ms); None where an action's windows or horizons differ
+    between them."""
     group = {row: [cells[(protocol, metric, row, a)] for a in sorted(actions)] for row in rows}
     for a, b in zip(*group.values(), strict=True):
         if a.ms != b.ms or a.per_seed[0].shape != b.per_seed[0].shape:
             return None
-    first, second = (group[row] for row in rows)
-    mean = np.mean([b.mean() - a.mean() for a, b in zip(first, second, strict=True)], axis=0)
-    bounds = paired_seeds_average_interval(_by_seed(first), _by_seed(second), bootstrap)
-    return mean, bounds
+    first, second = ({c.action: c.seeded() for c in group[row]} for row in rows)
+    mean = np.mean([c.mean() for c in group[rows[1]]], axis=0) - np.mean(
+        [c.mean() for c in group[rows[0]]], axis=0
+    )
+    return mean, paired_seeds_average_interval(first, second, bootstrap)
 
 
 def ranking_section(

@@ -21,7 +21,7 @@ from motionlab.data.window_draws import PROTOCOLS
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.results import SELECTION_TITLES, SYNTHETIC, paper_row
 from motionlab.evaluation.schema import Results
-from motionlab.reporting.across_protocols import averages, gather_protocols, per_window_views
+from motionlab.reporting.across_protocols import averages, gather_protocols
 from motionlab.reporting.cells import MISSING
 
 #: The horizons the leaderboard shows, and the one it ranks at (the field's longest).
@@ -31,6 +31,8 @@ RANK_MS = 1000
 RELEASED = "released weights"
 NOTHING_TRAINED = "nothing trained"
 LAST_WITH_S11 = "last (S11 trained on)"
+#: A run that held S11 out, at its last checkpoint.
+LAST_HELD_OUT = "last (S11 held out)"
 #: What a printed row's selection rule means.
 PRINTED_RULE = {**SELECTION_TITLES, "test": "chosen on S5 (test)", "": MISSING}
 
@@ -55,10 +57,11 @@ def entry_of(results: Results) -> Entry:
     row = paper_row(results).removesuffix(SYNTHETIC)  # marked again once renamed
     if results.selection:
         title = str(results.selection.get("title") or results.selection.get("rule"))
-        return Entry(f"{row} · {title}", title)
+        rule = results.selection.get("rule")
+        return Entry(f"{row} · {title}", LAST_HELD_OUT if rule == "last" else title)
     subjects = ((results.config or {}).get("data") or {}).get("train_subjects")
     if subjects is not None and HELD_OUT_SUBJECT not in subjects:
-        return Entry(f"{row} · {SELECTION_TITLES['last']}", SELECTION_TITLES["last"])
+        return Entry(f"{row} · {SELECTION_TITLES['last']}", LAST_HELD_OUT)
     return Entry(row, LAST_WITH_S11)
 
 
@@ -134,22 +137,25 @@ def rank_ms(average: dict, protocol: str) -> int | None:
     return RANK_MS if RANK_MS in common else max(common, default=None)
 
 
-def seed_spread(
-    runs: Sequence[Results], protocol: str, row: str, actions: frozenset[str], ms: int | None
-) -> float | None:
+def seed_spread(board: Board, protocol: str, row: str, ms: int | None) -> float | None:
     """The sample std, over a row's seeds, of each seed's MPJPE at ``ms`` averaged over
-    ``actions`` (the spread a reader compares a gap between rows with); None for a row
-    with fewer than two seeds that score all of them."""
-    values = []
-    for results in runs:
-        if paper_row(results) != row or ms not in results.ms:
-            continue
-        errors = per_window_views(results).get(protocol, {}).get("mpjpe", {})
-        if not actions <= set(errors):
-            continue
-        column = list(results.ms).index(ms)
-        values.append(float(np.mean([errors[a][:, column].mean() for a in sorted(actions)])))
-    return statistics.stdev(values) if len(values) > 1 else None
+    the actions the row is ranked on (the spread a reader compares a gap between rows
+    with), from the same cells as the row's mean; None for fewer than two seeds that
+    every one of those actions holds."""
+    key = (protocol, "mpjpe", row)
+    if key not in board.average or ms not in board.average[key][0]:
+        return None
+    actions = board.average[key][3]
+    cells = [board.cells[(protocol, "mpjpe", row, a)] for a in sorted(actions)]
+    common = set.intersection(*(set(c.seeds) for c in cells))
+    if len(common) < 2:
+        return None
+    column = cells[0].ms.index(ms)
+    values = [
+        np.mean([c.per_seed[c.seeds.index(seed)][:, column].mean() for c in cells])
+        for seed in common
+    ]
+    return statistics.stdev(float(v) for v in values)
 
 
 def ranked_rows(average: dict, protocol: str) -> list[tuple[str, float, frozenset]]:

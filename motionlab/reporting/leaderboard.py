@@ -18,13 +18,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.results import SELECTION_TITLES
 from motionlab.evaluation.schema import Results
 from motionlab.evaluation.scoring import frame_of_ms
 from motionlab.reference import Printed3D, printed_3d
 from motionlab.reporting.across_protocols import paired_average
 from motionlab.reporting.board import (
+    NOTHING_TRAINED,
     PRINTED_RULE,
     RANK_MS,
     RELEASED,
@@ -81,10 +81,10 @@ def leaderboard_section(board: Board | None, figure: str | None = None) -> list[
         ]  # fmt: skip
         rows = []
         for rank, (name, _, _) in enumerate(ranked, 1):
-            spread = seed_spread(board.runs, protocol, name, covered, at)
+            spread = seed_spread(board, protocol, name, at)
             rows.append(
                 [str(rank), name, checkpoint[name], str(len(board.seeds[name]))]
-                + [MISSING if spread is None else f"{spread:.1f}"]
+                + [_spread_cell(board, name, spread)]
                 + _cells(average, protocol, "mpjpe", name)
                 + _cells(average, protocol, "euler", name)
             )
@@ -93,7 +93,7 @@ def leaderboard_section(board: Board | None, figure: str | None = None) -> list[
                 rows.append(_printed_row(printed))
         lines += [f"### {protocol}: average over {len(covered)} actions", ""]
         lines += [*markdown_table(header, rows), ""]
-        lines += _neighbours(ranked, average, board.cells, protocol, board.bootstrap)
+        lines += _neighbours(board, ranked, protocol)
     lines += _order_lines(orders)
     if figure:
         lines += [f"![The leaderboard's rows against time, per protocol]({figure})", ""]
@@ -134,31 +134,45 @@ def _printed_row(printed: Printed3D) -> list[str]:
 
 
 def _neighbours(
-    ranked: list[tuple[str, float, frozenset]],
-    average: dict,
-    cells: dict,
-    protocol: str,
-    bootstrap: Bootstrap,
+    board: Board, ranked: list[tuple[str, float, frozenset]], protocol: str
 ) -> list[str]:
     """For each pair of neighbours whose intervals at RANK_MS overlap, the paired
-    difference over the same windows and whether it resolves their order."""
-    notes = []
+    difference over the same windows and whether it resolves their order; a pair with a
+    row trained once says that its interval knows nothing of the seed spread."""
+    average, notes = board.average, []
     for (a, _, covered), (b, _, _) in zip(ranked, ranked[1:], strict=False):
         ms, _, bounds_a, _ = average[(protocol, "mpjpe", a)]
         _, _, bounds_b, _ = average[(protocol, "mpjpe", b)]
         i = ms.index(rank_ms(average, protocol))
         if bounds_a[1, i] < bounds_b[0, i]:
             continue
-        paired = paired_average(cells, protocol, "mpjpe", (a, b), covered, bootstrap)
+        paired = paired_average(board.cells, protocol, "mpjpe", (a, b), covered, board.bootstrap)
         if paired is None:
             notes.append(f"{a} / {b}: not paired (other windows or horizons)")
             continue
         mean, low, high = paired[0][i], *paired[1][:, i]
         verdict = "resolved" if low > 0 else "not resolved"
-        notes.append(f"{a} / {b}: {mean:+.1f} [{low:+.1f}, {high:+.1f}], {verdict}")
+        once = " (one seed: over windows only)" if _trained_once(board, a, b) else ""
+        notes.append(f"{a} / {b}: {mean:+.1f} [{low:+.1f}, {high:+.1f}], {verdict}{once}")
     text = "; ".join(notes) if notes else "none"
     at = rank_ms(average, protocol)
     return [f"Neighbours whose intervals overlap at {at} ms, paired: {text}.", ""]
+
+
+def _spread_cell(board: Board, row: str, spread: float | None) -> str:
+    """The seed std, or for a row trained once "1 seed" (its spread unknown)."""
+    if spread is not None:
+        return f"{spread:.1f}"
+    return "1 seed" if _trained_once(board, row) else MISSING
+
+
+def _trained_once(board: Board, *rows: str) -> bool:
+    """Whether any of ``rows`` is a run trained here from a single seed, whose interval
+    covers the windows but not how another seed would have trained."""
+    return any(
+        board.checkpoint[row] not in (RELEASED, NOTHING_TRAINED) and len(board.seeds[row]) == 1
+        for row in rows
+    )
 
 
 def _order_lines(orders: dict[str, list[str]]) -> list[str]:

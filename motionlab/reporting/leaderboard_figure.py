@@ -4,7 +4,7 @@ The tables give three horizons; the curves show where two models part (siMLPe an
 close at 80 ms, apart by 400) and how wide each interval is. A row keeps its colour in
 every panel; the line says how its checkpoint was chosen (released weights solid, a run
 trained here dashed, its test-chosen oracle dash-dotted, a baseline dotted). The papers'
-printed numbers that take the error at the horizon stand as crosses under the protocol
+printed numbers that take the error at the horizon stand as black marks under the protocol
 their paper used; a cumulative printed number (the mean up to the horizon) measures
 something else and is left out.
 """

@@ -270,7 +270,7 @@ def write_report(
     board = board_of(everything, bootstrap or Bootstrap())
     board_figure = plot_leaderboard(board, out / "leaderboard.png") if board else None
     written += [board_figure] if board_figure else []
-    selection = plot_selection(runs, out / "selection.png")
+    selection = plot_selection(everything, out / "selection.png")
     written += [selection] if selection else []
 
     extra = [

@@ -42,9 +42,6 @@ RULES: tuple[str, ...] = ("last", "s11", "test")
 TITLES = SELECTION_TITLES
 #: The draw whose windows the criterion is computed on.
 CRITERION_PROTOCOL = "random256"
-#: The folder of a run (and of its record) that holds the results under the other rules,
-#: ``selection/<rule>/results.json``.
-SELECTION_FOLDER = "selection"
 #: The criterion, as results files state it.
 CRITERION = (
     f"lowest mean error (Euler for a model in angles, else MPJPE) over {CRITERION_PROTOCOL} "

@@ -7,11 +7,13 @@ import pytest
 
 from motionlab.evaluation.intervals import (
     Bootstrap,
+    Seeded,
     average_interval,
     mean_interval,
     paired_difference,
     paired_seeds_average_interval,
     percentile_interval,
+    seed_draws,
     seeds_average_interval,
     seeds_interval,
 )
@@ -93,37 +95,76 @@ def four_actions(seed: int) -> dict[str, np.ndarray]:
     return {f"a{k}": rng.gamma(4.0, 0.25, size=(32, 2)) + k for k in range(4)}
 
 
+def seeded(per_action: dict[str, np.ndarray], seeds: tuple) -> dict[str, Seeded]:
+    return {a: Seeded(e, seeds) for a, e in per_action.items()}
+
+
 def test_one_seed_averages_as_its_windows_do() -> None:
     actions, bootstrap = four_actions(3), Bootstrap(resamples=300)
-    one_seed = {a: e[None] for a, e in actions.items()}
+    one_seed = seeded({a: e[None] for a, e in actions.items()}, (0,))
     np.testing.assert_array_equal(
         seeds_average_interval(one_seed, bootstrap), average_interval(actions, bootstrap)
     )
     other = four_actions(4)
     paired = paired_seeds_average_interval(
-        one_seed, {a: e[None] for a, e in other.items()}, bootstrap
+        one_seed, seeded({a: e[None] for a, e in other.items()}, (0,)), bootstrap
     )
     difference = {a: other[a] - actions[a] for a in actions}
     np.testing.assert_allclose(paired, average_interval(difference, bootstrap), atol=1e-8)
 
 
-def test_a_gap_smaller_than_the_seed_spread_is_not_resolved() -> None:
-    """Row B is row A plus 1 on every window, but B's three seeds sit at -4, 0 and +4 of
-    their mean: averaged over its seeds first, the gap is exactly 1 (resolved); with the
-    seeds resampled as models, it is not."""
-    first = {a: np.stack([e, e, e]) for a, e in four_actions(6).items()}
-    offsets = np.array([-4.0, 0.0, 4.0])[:, None, None]
-    second = {a: e + 1.0 + offsets for a, e in first.items()}
+#: three seeds of a row, each shifted by its own offset from the row's mean
+OFFSETS = np.array([-4.0, 0.0, 4.0])[:, None, None]
+
+
+def test_a_gap_within_the_spread_of_unpaired_seeds_is_not_resolved() -> None:
+    """Row B is row A plus 1 on every window, but B's three seeds (others than A's) sit
+    at -4, 0 and +4 of their mean: averaged over its seeds first, the gap is exactly 1
+    (resolved); with the seeds drawn as models, it is not."""
+    base = four_actions(6)
+    first = seeded({a: np.stack([e, e, e]) for a, e in base.items()}, (0, 1, 2))
+    second = seeded({a: e + 1.0 + OFFSETS for a, e in base.items()}, (3, 4, 5))
     bootstrap = Bootstrap(resamples=400)
     low, high = paired_seeds_average_interval(first, second, bootstrap)[:, 0]
     assert low < 0 < high
-    averaged = {a: second[a].mean(axis=0) - first[a].mean(axis=0) for a in first}
+    averaged = {a: second[a].errors.mean(axis=0) - first[a].errors.mean(axis=0) for a in base}
     np.testing.assert_allclose(average_interval(averaged, bootstrap), 1.0)
-    # the row's own interval widens by the spread: a replicate of three picks ranges over
-    # means -4 ... +4 around the row's
+    # the row's own interval widens by the spread
     own = seeds_average_interval(second, bootstrap)
-    same = seeds_average_interval({a: e + 1.0 for a, e in first.items()}, bootstrap)  # 3 alike
+    same = seeds_average_interval(first, bootstrap)  # three alike
     assert (own[1, 0] - own[0, 0]) > 4 * (same[1, 0] - same[0, 0])
+
+
+def test_rows_of_the_same_seeds_are_paired_seed_by_seed() -> None:
+    """Both rows' seeds sit at -4, 0, +4 and B is A plus 1 seed by seed (one run's
+    checkpoints under two rules): drawn alike, the seed offsets cancel and the gap of 1
+    is resolved; the same numbers under other seed ids are not."""
+    base = {a: e + OFFSETS for a, e in four_actions(7).items()}
+    bootstrap = Bootstrap(resamples=400)
+    first = seeded(base, (0, 1, 2))
+    paired = paired_seeds_average_interval(
+        first, seeded({a: e + 1 for a, e in base.items()}, (0, 1, 2)), bootstrap
+    )
+    np.testing.assert_allclose(paired, 1.0)
+    apart = paired_seeds_average_interval(
+        first, seeded({a: e + 1 for a, e in base.items()}, (3, 4, 5)), bootstrap
+    )
+    assert apart[0, 0] < 0 < apart[1, 0]
+
+
+def test_actions_of_different_seeds_draw_each_on_its_own() -> None:
+    """Runs that cover different actions: an action of two seeds beside one of three."""
+    base, bootstrap = four_actions(8), Bootstrap(resamples=300)
+    cells = {
+        a: Seeded(np.stack([e + d for d in (-1.0, 1.0, 0.0)[: 2 + k % 2]]), (0, 1, 2)[: 2 + k % 2])
+        for k, (a, e) in enumerate(base.items())
+    }
+    draws = seed_draws(cells, bootstrap)
+    assert [d.shape[1] for d in draws.values()] == [2, 3, 2, 3]
+    assert not np.array_equal(draws["a0"], draws["a2"])  # two actions of the same two seeds
+    low, high = seeds_average_interval(cells, bootstrap)[:, 0]
+    average = np.mean([c.errors.mean(axis=(0, 1))[0] for c in cells.values()])
+    assert low < average < high
 
 
 def test_an_interval_prints_alike_whatever_order_its_products_summed_in() -> None:

@@ -89,7 +89,7 @@ def test_rows_are_ranked_at_1000_ms_with_their_checkpoint_rule(text: str) -> Non
     first = next(line for line in table.splitlines() if line.startswith("| 1 |"))
     assert first.startswith("| 1 | Mine · chosen on S5 (oracle) | chosen on S5 (oracle) | 1 | ")
     at_1000 = 0.9 * np.mean([HARDNESS[a][:, 2].mean() for a in ACTIONS])
-    assert first.split(" | ")[4] == "—"  # one seed: no spread
+    assert first.split(" | ")[4] == "1 seed"  # trained once: no spread to give
     assert first.split(" | ")[7].startswith(f"{at_1000:.1f} [")
 
 
@@ -146,7 +146,21 @@ def test_a_held_out_run_scored_at_its_last_checkpoint_joins_the_other_seeds_last
         for line in text.splitlines()
         if line.startswith("| ") and line[2].isdigit() and (cells := line.split(" | "))
     }
-    assert rows == {"Mine · chosen on S11": ["chosen on S11", "1"], "Mine · last": ["last", "2"]}
+    assert rows == {
+        "Mine · chosen on S11": ["chosen on S11", "1"],
+        "Mine · last": ["last (S11 held out)", "2"],
+    }
+
+
+def test_a_pair_with_a_row_trained_once_says_its_interval_is_over_windows_only() -> None:
+    text = board(
+        results("Mine", 1.0, step=100, seed=0), results("Theirs (w.pth)", 1.01, weights="w")
+    )
+    line = next(line for line in text.splitlines() if line.startswith("Neighbours"))
+    assert line.startswith("Neighbours whose intervals overlap at 1000 ms, paired: Mine · last / ")
+    assert line.endswith("(one seed: over windows only).")
+    released_pair = board(results("A (a)", 1.0, weights="w"), results("B (b)", 1.01, weights="w"))
+    assert "one seed" not in released_pair  # released weights are one model, not one seed
 
 
 def test_released_weights_without_a_printed_number_are_named() -> None:

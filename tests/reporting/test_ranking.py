@@ -14,7 +14,7 @@ MS = [80, 400]
 def cells_of(rows: dict[str, dict[str, np.ndarray]]) -> dict:
     """{(protocol, metric, row, action): cell} for one protocol, errors (windows, ms)."""
     return {
-        ("all", "euler", row, action): ProtocolCell(action, MS, [errors])
+        ("all", "euler", row, action): ProtocolCell(action, MS, [errors], [0])
         for row, by_action in rows.items()
         for action, errors in by_action.items()
     }

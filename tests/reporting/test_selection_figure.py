@@ -12,8 +12,8 @@ from motionlab.reporting.selection_figure import selection_figure
 SCORES = "step,s11,s5\n10,50.0,60.0\n30,42.0,51.0\n20,40.0,55.5\n"
 
 
-def run_in(folder: Path, scores: str | None) -> Results:
-    folder.mkdir(parents=True)
+def run_in(folder: Path, scores: str | None, selection: dict | None = None) -> Results:
+    folder.mkdir(parents=True, exist_ok=True)
     if scores is not None:
         (folder / "selection.csv").write_text(scores)
     average = {"80": 10.0}
@@ -27,6 +27,7 @@ def run_in(folder: Path, scores: str | None) -> Results:
             "protocols": {
                 "random256": {"actions_mpjpe": {"walking": average}, "average_mpjpe": average}
             },
+            **({"selection": selection} if selection else {}),
         },
         file=folder / "results.json",
     )
@@ -48,3 +49,17 @@ def test_each_run_shows_both_curves_both_choices_and_the_oracles_gain(tmp_path: 
 
 def test_no_figure_without_a_selection_file(tmp_path: Path) -> None:
     assert selection_figure([run_in(tmp_path / "a", None)]) is None
+
+
+def test_the_choices_marked_are_those_the_run_recorded(tmp_path: Path) -> None:
+    """The scores in selection.csv are rounded; the steps each rule chose come from the
+    run's results files (here both at step 10, which the rounded file would not pick)."""
+    run = run_in(tmp_path / "a", SCORES, {"rule": "s11", "step": 10})
+    oracle = run_in(tmp_path / "a" / "selection" / "test", None, {"rule": "test", "step": 10})
+    figure = selection_figure([run, oracle])
+    assert figure is not None
+    (axis,) = [a for a in figure.axes if a.get_visible()]
+    lines = {line.get_label(): line for line in axis.get_lines()}
+    assert list(lines["chosen on S11"].get_xdata()) == [10, 10]
+    assert list(lines["chosen on S5 (oracle)"].get_xdata()) == [10, 10]
+    assert axis.get_title().endswith("the oracle's gain on S5: 0.00")

@@ -79,8 +79,12 @@ def test_the_report_counts_the_run_once_and_the_leaderboard_shows_three_rules(
     write_report(tmp_path, tmp_path / "out")
     report = (tmp_path / "out" / "report.md").read_text()
     board = report[report.index("## Leaderboard") :]
-    for title in ("last", "chosen on S11", "chosen on S5 (oracle)"):
-        assert f"· {title} (synthetic data) | {title} | 1 |" in board
+    for title, checkpoint in (
+        ("last", "last (S11 held out)"),
+        ("chosen on S11", "chosen on S11"),
+        ("chosen on S5 (oracle)", "chosen on S5 (oracle)"),
+    ):
+        assert f"· {title} (synthetic data) | {checkpoint} | 1 |" in board
     # the protocol tables see one run, not three seeds of it
     with (tmp_path / "out" / "protocols.csv").open() as handle:
         runs = [r["runs"] for r in csv.DictReader(handle) if r["runs"] and r["action"] != "average"]
