@@ -92,15 +92,15 @@ def base_model(name: str) -> str:
 
 @dataclass(frozen=True)
 class Board:
-    """What the leaderboard is made of: every row's per-action cells and averages, by
-    ``(protocol, metric, row)``, how each row's checkpoint was chosen and its seeds."""
+    """What the leaderboard is made of: every row's per-action cells (each seed's errors)
+    and averages, by ``(protocol, metric, row)``, and how each row's checkpoint was
+    chosen."""
 
     runs: list[Results]  # renamed to their board rows; per-horizon models apart
     horizon_models: list[Results]
     cells: dict
     average: dict  # (protocol, metric, row) -> (ms, mean, interval, actions)
     checkpoint: dict[str, str]
-    seeds: dict[str, set[int]]
     protocols: list[str]  # those with a 3D error, in the order reports list them
     bootstrap: Bootstrap  # how the intervals were drawn (the paired ones draw alike)
 
@@ -109,20 +109,19 @@ def board_of(runs: Sequence[Results], bootstrap: Bootstrap) -> Board | None:
     """The board of every run that kept per-window errors (None when none has a 3D error
     under any protocol)."""
     horizon_models = [r for r in runs if per_horizon(r)]
-    renamed, checkpoint, seeds = [], {}, {}
+    renamed, checkpoint = [], {}
     for results in (r for r in runs if not per_horizon(r)):
         entry = entry_of(results)
         results = replace(results, row=entry.name)
         name = paper_row(results)  # the name the protocol cells go by
         renamed.append(results)
         checkpoint[name] = entry.checkpoint
-        seeds.setdefault(name, set()).add(results.seed)
     cells = gather_protocols(renamed)
     average = averages(cells, bootstrap)
     protocols = [p for p in PROTOCOLS if any(k[:2] == (p, "mpjpe") for k in average)]
     if not protocols:
         return None
-    return Board(renamed, horizon_models, cells, average, checkpoint, seeds, protocols, bootstrap)
+    return Board(renamed, horizon_models, cells, average, checkpoint, protocols, bootstrap)
 
 
 def rank_ms(average: dict, protocol: str) -> int | None:
@@ -137,23 +136,30 @@ def rank_ms(average: dict, protocol: str) -> int | None:
     return RANK_MS if RANK_MS in common else max(common, default=None)
 
 
-def seed_spread(board: Board, protocol: str, row: str, ms: int | None) -> float | None:
-    """The sample std, over a row's seeds, of each seed's MPJPE at ``ms`` averaged over
-    the actions the row is ranked on (the spread a reader compares a gap between rows
-    with), from the same cells as the row's mean; None for fewer than two seeds that
-    every one of those actions holds."""
+def scored_seeds(board: Board, protocol: str, row: str) -> list[int | None]:
+    """The seeds of a row that every action it is ranked on scored in 3D under
+    ``protocol`` (a seed whose run kept no 3D errors there is not one of them)."""
     key = (protocol, "mpjpe", row)
-    if key not in board.average or ms not in board.average[key][0]:
-        return None
-    actions = board.average[key][3]
-    cells = [board.cells[(protocol, "mpjpe", row, a)] for a in sorted(actions)]
+    if key not in board.average:
+        return []
+    cells = [board.cells[(*key, action)] for action in board.average[key][3]]
     common = set.intersection(*(set(c.seeds) for c in cells))
-    if len(common) < 2:
+    return sorted(common, key=lambda seed: (seed is None, seed or 0))
+
+
+def seed_spread(board: Board, protocol: str, row: str, ms: int | None) -> float | None:
+    """The sample std, over a row's :func:`scored_seeds`, of each seed's MPJPE at ``ms``
+    averaged over the actions the row is ranked on (the spread a reader compares a gap
+    between rows with), from the same cells as the row's mean; None for fewer than two."""
+    seeds = scored_seeds(board, protocol, row)
+    key = (protocol, "mpjpe", row)
+    if len(seeds) < 2 or ms not in board.average[key][0]:
         return None
+    cells = [board.cells[(*key, action)] for action in sorted(board.average[key][3])]
     column = cells[0].ms.index(ms)
     values = [
         np.mean([c.per_seed[c.seeds.index(seed)][:, column].mean() for c in cells])
-        for seed in common
+        for seed in seeds
     ]
     return statistics.stdev(float(v) for v in values)
 

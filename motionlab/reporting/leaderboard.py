@@ -33,6 +33,7 @@ from motionlab.reporting.board import (
     base_model,
     rank_ms,
     ranked_rows,
+    scored_seeds,
     seed_spread,
 )
 from motionlab.reporting.cells import MISSING
@@ -83,8 +84,8 @@ def leaderboard_section(board: Board | None, figure: str | None = None) -> list[
         for rank, (name, _, _) in enumerate(ranked, 1):
             spread = seed_spread(board, protocol, name, at)
             rows.append(
-                [str(rank), name, checkpoint[name], str(len(board.seeds[name]))]
-                + [_spread_cell(board, name, spread)]
+                [str(rank), name, checkpoint[name], str(len(scored_seeds(board, protocol, name)))]
+                + [_spread_cell(board, protocol, name, spread)]
                 + _cells(average, protocol, "mpjpe", name)
                 + _cells(average, protocol, "euler", name)
             )
@@ -152,25 +153,27 @@ def _neighbours(
             continue
         mean, low, high = paired[0][i], *paired[1][:, i]
         verdict = "resolved" if low > 0 else "not resolved"
-        once = " (one seed: over windows only)" if _trained_once(board, a, b) else ""
+        once = " (one seed: over windows only)" if _trained_once(board, protocol, a, b) else ""
         notes.append(f"{a} / {b}: {mean:+.1f} [{low:+.1f}, {high:+.1f}], {verdict}{once}")
     text = "; ".join(notes) if notes else "none"
     at = rank_ms(average, protocol)
     return [f"Neighbours whose intervals overlap at {at} ms, paired: {text}.", ""]
 
 
-def _spread_cell(board: Board, row: str, spread: float | None) -> str:
+def _spread_cell(board: Board, protocol: str, row: str, spread: float | None) -> str:
     """The seed std, or for a row trained once "1 seed" (its spread unknown)."""
     if spread is not None:
         return f"{spread:.1f}"
-    return "1 seed" if _trained_once(board, row) else MISSING
+    return "1 seed" if _trained_once(board, protocol, row) else MISSING
 
 
-def _trained_once(board: Board, *rows: str) -> bool:
-    """Whether any of ``rows`` is a run trained here from a single seed, whose interval
-    covers the windows but not how another seed would have trained."""
+def _trained_once(board: Board, protocol: str, *rows: str) -> bool:
+    """Whether any of ``rows`` is a run trained here scored from a single seed under
+    ``protocol``: its interval covers the windows, not how another seed would have
+    trained."""
     return any(
-        board.checkpoint[row] not in (RELEASED, NOTHING_TRAINED) and len(board.seeds[row]) == 1
+        board.checkpoint[row] not in (RELEASED, NOTHING_TRAINED)
+        and len(scored_seeds(board, protocol, row)) == 1
         for row in rows
     )
 

@@ -29,6 +29,7 @@ def results(
     curve: list[float] | None = None,
     ms: list[int] = MS,
     seed: int = 0,
+    protocol: str = "random256",
 ) -> Results:
     """A random256 results file whose per-window MPJPE is ``scale`` x HARDNESS."""
     columns = [MS.index(m) for m in ms]
@@ -48,7 +49,7 @@ def results(
         {
             "model": model,
             "ms": ms,
-            "protocols": {"random256": scores},
+            "protocols": {protocol: scores},
             "config": {"model": {"weights": weights}, "data": {"train_subjects": [1, 6, 7, 8, 9]}},
             **({"step": step, "seed": seed, "row": model} if step else {}),
             **({"selection": selection} if selection else {}),
@@ -150,6 +151,20 @@ def test_a_held_out_run_scored_at_its_last_checkpoint_joins_the_other_seeds_last
         "Mine · chosen on S11": ["chosen on S11", "1"],
         "Mine · last": ["last (S11 held out)", "2"],
     }
+
+
+def test_the_runs_of_a_row_are_the_seeds_it_scored_under_the_protocol() -> None:
+    text = board(
+        results("Mine", 1.0, step=100, seed=0, protocol="srnn8"),
+        results("Mine", 1.0, step=100, seed=1),
+        results("Mine", 1.1, step=100, seed=2),
+    )
+    random256 = text[text.index("### random256") :]
+    row = next(line for line in random256.splitlines() if line.startswith("| 1 | Mine · last |"))
+    assert row.split(" | ")[3] == "2"  # seed 0 was scored on srnn8 only
+    srnn8 = text[text.index("### srnn8") : text.index("### random256")]
+    row = next(line for line in srnn8.splitlines() if line.startswith("| 1 | Mine · last |"))
+    assert row.split(" | ")[3:5] == ["1", "1 seed"]
 
 
 def test_a_pair_with_a_row_trained_once_says_its_interval_is_over_windows_only() -> None:
