@@ -103,9 +103,9 @@ def seeds_interval(
     stacked = np.stack(per_seed)  # (seeds, windows, ...)
     seeds, windows = stacked.shape[:2]
     weights = resample_weights(windows, bootstrap, rng)  # (resamples, windows)
-    means = np.einsum("rw,sw...->sr...", weights, stacked)  # each seed, each replicate
     picked = rng.integers(0, seeds, size=(bootstrap.resamples, seeds))
-    replicates = means[picked, np.arange(bootstrap.resamples)[:, None]].mean(axis=1)
+    cell = {name: Seeded(stacked, tuple(range(seeds)))}
+    replicates = _average_replicates(cell, {name: weights}, {name: picked})
     return percentile_interval(replicates, bootstrap.level)
 
 
