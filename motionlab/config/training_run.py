@@ -211,7 +211,7 @@ def record_folder(cfg: DictConfig, results: Results) -> Path | None:
     else:
         trained_on = results.trained_on or "all"
         experiment = first.experiment if first else choice("experiment")
-        step = int(results.step or 0)
+        step = results.trained_steps  # not an S11-chosen checkpoint's earlier step
         name = Job(
             experiment or "run",
             trained_on if isinstance(trained_on, str) and trained_on != "all" else None,

@@ -215,6 +215,17 @@ class Results:
         """The first protocol's numbers: the ones a single-protocol reader sees."""
         return next(iter(self.protocols.values()))
 
+    @property
+    def trained_steps(self) -> int:
+        """How many steps the run trained (0: nothing trained): what its folder and its
+        entry in the report are named by. ``step`` is where the scored weights are from,
+        which for a checkpoint chosen on subject 11 is earlier; the last provenance
+        segment ends where training did."""
+        segments = (self.provenance or {}).get("segments") or []
+        if segments and self.step:
+            return int(segments[-1]["steps_to"])
+        return int(self.step or 0)
+
     @classmethod
     def from_dict(cls, data: Any, file: Path | None = None) -> Results:
         """Either layout, as a :class:`Results`; :class:`ResultsError` if it is not one."""

@@ -23,9 +23,10 @@ RECORD_PRECISION = "bf16-mixed"
 
 
 def entry_key(results: Results) -> tuple[str, int, str]:
-    """(paper row, steps, precision) of a run; a baseline has 0 steps and no precision."""
+    """(paper row, steps trained, precision) of a run; a baseline has 0 steps and no
+    precision. Seeds whose S11-chosen checkpoints differ in step are one entry."""
     made = results.provenance or {}
-    steps = int(results.step or 0)
+    steps = results.trained_steps
     return paper_row(results), steps, str(made.get("precision") or "") if steps else ""
 
 

@@ -46,7 +46,7 @@ class Evidence:
             if not results.step:  # a baseline: no training to fall short
                 continue
             row = paper_row(results)
-            steps[row].add(results.step)
+            steps[row].add(results.trained_steps)
             missing = results.missing_recordings or []
             absent = [r for r in missing if f"S{TEST_SUBJECT}/" not in r]
             if not absent:

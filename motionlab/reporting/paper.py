@@ -109,7 +109,7 @@ def _run_cells(results: Results, folder: Path) -> list[str]:
         trained_on if isinstance(trained_on, str) else ", ".join(trained_on),
         data_of(results),
         "" if results.seed is None else str(results.seed),
-        "" if results.step is None else str(results.step),
+        "" if results.step is None else str(results.trained_steps),
         str(made.get("precision") or ""),
         str(made.get("device", "")),
         commit,

@@ -102,7 +102,7 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
         group = by_entry[entry]
         row = base.get(entry, entry)
         first = group[0]
-        steps = int(first.step or 0)
+        steps = first.trained_steps
         precision = str((first.provenance or {}).get("precision") or "") if steps else ""
         seeds = sorted({r.seed for r in group if r.seed is not None}) if steps else []
         euler, actions = _cells(group, "euler", 2)
@@ -173,7 +173,8 @@ def precision_section(runs: list[Results], base: dict[str, str]) -> list[str]:
                 first, second = by_entry[a][0], by_entry[b][0]
                 pa = str((first.provenance or {}).get("precision"))
                 pb = str((second.provenance or {}).get("precision"))
-                if first.step != second.step or not (pa == "bf16-mixed" and pb == "32-true"):
+                same_budget = first.trained_steps == second.trained_steps
+                if not same_budget or not (pa == "bf16-mixed" and pb == "32-true"):
                     continue
                 va, vb = seed_cells(by_entry[a])[0], seed_cells(by_entry[b])[0]
                 common = sorted(s for s in set(va) & set(vb) if s is not None)
@@ -196,7 +197,7 @@ def precision_section(runs: list[Results], base: dict[str, str]) -> list[str]:
                     else "no seed spread yet: one seed in each precision"
                 )
                 lines.append(
-                    f"- {row}, {first.step:,} steps, seed {seed}: fp32 - bf16 "
+                    f"- {row}, {first.trained_steps:,} steps, seed {seed}: fp32 - bf16 "
                     + "; ".join(cells)
                     + f" ({spread})."
                 )

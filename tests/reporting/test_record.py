@@ -34,9 +34,14 @@ def test_every_recorded_run_says_how_it_was_made() -> None:
         segments = made.get("segments") or []
         unrecorded = any(s.get("recorded") is False for s in segments)
         assert unrecorded or made.get("wall_s"), (file, "wall_s")
-        if segments:  # one after the other, from step 0 to the step scored
+        if segments:  # one after the other, from step 0 to the end of training
             assert segments[0]["steps_from"] == 0, file
-            assert segments[-1]["steps_to"] == results["step"], file
+            trained = segments[-1]["steps_to"]
+            if results.get("selection"):  # a checkpoint chosen on S11: at or before the end
+                assert results["step"] in results["selection"]["steps_scored"], file
+                assert results["step"] <= trained, file
+            else:
+                assert trained == results["step"], file
             for before, after in zip(segments, segments[1:], strict=False):
                 assert after["steps_from"] == before["steps_to"], file
 
@@ -50,8 +55,12 @@ def test_a_trained_runs_folder_names_its_steps_precision_and_seed() -> None:
         if not results.get("step"):
             continue
         budget, seed = file.parent.parent.name, file.parent.name
-        precision = {"bf16-mixed": "bf16", "32-true": "fp32"}[results["provenance"]["precision"]]
-        assert budget == f"{results['step'] // 1000}k_{precision}", file
+        made = results["provenance"]
+        precision = {"bf16-mixed": "bf16", "32-true": "fp32"}[made["precision"]]
+        # the steps trained, not an S11-chosen checkpoint's earlier step
+        trained = (made.get("segments") or [{"steps_to": results["step"]}])[-1]["steps_to"]
+        steps = f"{trained // 1000}k" if trained % 1000 == 0 else str(trained)
+        assert budget == f"{steps}_{precision}", file
         assert seed == f"seed{results['seed']}", file
 
 

@@ -365,6 +365,24 @@ def test_entries_of_other_budgets_and_precisions_stand_apart(tmp_path: Path) -> 
     assert "walking 80 ms +0.600, seed std 0.071" in both  # 0.90 - 0.30; std of 0.30, 0.40
 
 
+def test_seeds_whose_chosen_checkpoints_differ_in_step_are_one_entry(tmp_path: Path) -> None:
+    """A run that held S11 out carries the step of the checkpoint S11 chose; its seeds
+    trained the same 28,850 steps and are averaged as one entry named by that budget."""
+    for seed, chosen, value in ((0, 20_195, 0.30), (1, 23_080, 0.40), (2, 28_850, 0.50)):
+        name = f"seed{seed}"
+        fake_results(tmp_path / name, "Residual sup. (MA)", "all", {"walking": value}, seed=seed)
+        file = tmp_path / name / "results.json"
+        data = json.loads(file.read_text())
+        segments = [{"steps_from": 0, "steps_to": 9_000}, {"steps_from": 9_000, "steps_to": 28_850}]
+        made = {"precision": "32-true", "segments": segments}
+        data.update(step=chosen, checkpoint=f"step{chosen}.ckpt", provenance=made)
+        file.write_text(json.dumps(data))
+    write_report(tmp_path)
+    glance = section((tmp_path / "report.md").read_text(), "The record at a glance")
+    [line] = [x for x in glance if x.startswith("| Residual sup. (MA)")]
+    assert "| 28,850 | fp32 | 0, 1, 2 | complete | 0.40 ± 0.10" in line
+
+
 def test_a_budget_trained_in_another_precision_says_so(tmp_path: Path) -> None:
     for name, steps, precision, value in (
         ("a", 10_000, "bf16-mixed", 0.5),

@@ -53,6 +53,8 @@ def test_auto_chooses_on_s11_and_keeps_the_other_rules(field_run) -> None:
     assert headline.step == int(best_s11["step"])
     assert headline.checkpoint == f"step{int(best_s11['step']):06d}.ckpt"
     assert others["test"].step == int(best_s5["step"])
+    # whichever step was chosen, every rule's results say the run trained 4 steps
+    assert {r.trained_steps for r in (headline, *others.values())} == {4}
 
 
 def test_the_criterion_on_s5_is_the_random256_average_the_evaluation_prints(field_run) -> None:
