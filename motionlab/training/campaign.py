@@ -338,8 +338,24 @@ class Speeds:
             self.known[(row, precision)] = (speed, source)
 
     def apply(self, states: list[JobState]) -> None:
-        """Each job left gets its row's known speed."""
+        """Each job left gets its row's known speed; a job running in another process, the
+        speed its own latest segments show, on whatever threads that process has."""
         for state in states:
+            if state.state == "done":
+                continue
+            if state.state == "running" and (own := running_speed(state)) is not None:
+                state.seconds_per_step, state.speed_source = own, "its own segments (running)"
+                continue
             key = (state.job.row, str(state.job.precision))
-            if key in self.known and state.state != "done":
+            if key in self.known:
                 state.seconds_per_step, state.speed_source = self.known[key]
+
+
+def running_speed(state: JobState) -> float | None:
+    """Seconds per step of a running job's latest segments on its latest segment's device
+    (a process with one thread beside another is not this process's speed, but it is the
+    speed at which that job goes on)."""
+    if not state.segments:
+        return None
+    device = str(state.segments[-1].get("device", ""))
+    return speed_from_segments(state.segments, device, str(state.job.precision))

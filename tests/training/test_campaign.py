@@ -11,6 +11,7 @@ import torch
 from motionlab.training.campaign import (
     Job,
     JobState,
+    Speeds,
     cheapest_first,
     describe,
     in_precision_held,
@@ -154,6 +155,21 @@ def test_speed_comes_from_the_latest_segments_of_this_device_and_precision() -> 
     # a latest segment shorter than RECENT_STEPS reaches back to the one before it
     short = {**segments[-1], "steps_from": 5000, "steps_to": 5400, "wall_s": 60}
     assert speed_from_segments([*segments, short], here, "bf16-mixed") == (260 + 60) / 1400
+
+
+def test_a_running_job_goes_on_at_its_own_speed_and_a_partial_one_at_this_processs() -> None:
+    """The dry run (2 threads) sees a job another process trains on 1 thread: its time left
+    is at that process's speed; a partial job resumes here, at the row's speed here."""
+    one = "cpu: AMD EPYC (x86_64), 1 thread"
+    job = plan_jobs(PLAN[3:], "32-true")[0]
+    segment = {"device": one, "precision": "32-true", "steps_from": 0, "steps_to": 2000}
+    running = JobState(job, "running", 2000, segments=[{**segment, "wall_s": 660}])
+    partial = JobState(job, "partial", 2000, segments=[{**segment, "wall_s": 660}])
+    speeds = Speeds("cpu: AMD EPYC (x86_64), 2 threads")
+    speeds.known[(job.row, "32-true")] = (0.2, "measured now")
+    speeds.apply([running, partial])
+    assert running.seconds_per_step == 0.33 and running.speed_source.endswith("(running)")
+    assert partial.seconds_per_step == 0.2 and partial.speed_source == "measured now"
 
 
 def test_cheapest_first_and_the_dry_runs_table() -> None:
