@@ -5,7 +5,7 @@ path: ${oc.env:MOTIONLAB_H36M,data/h3.6m.zip}  # h3.6m.zip itself, or the folder
 actions: all
 one_hot: true          # supervised multi-action: append the action label; false = unsupervised
 allow_missing: false   # true: skip absent recordings with one warning, list unevaluable actions
-cache_dir: null        # parsed-array cache; null = $MOTIONLAB_CACHE or ~/.cache/motionlab
+cache_dir: null        # parsed-array cache; null: $MOTIONLAB_CACHE, $XDG_CACHE_HOME/motionlab or ~/.cache/motionlab
 synthetic: false       # true: generated sequences in the release format instead (see data=synthetic)
 windows: random        # training windows: random (the paper's endless stream) or strided (epochs, prior work)
 window_frames: null    # frames per training window; null: 50 observed + the loss horizon

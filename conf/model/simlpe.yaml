@@ -6,5 +6,6 @@ observed_frames: 50   # the DCT's length: the frames read
 output_frames: 10     # frames per pass; longer forecasts feed the passes back
 blocks: 48
 impl: fast            # fast (one product per FC over all windows) or reference (the authors' layout)
+stack_residual: false  # true (model=simlpe_2023): a skip around the whole block stack
 name: siMLPe          # how results and reports call it
 weights: null         # a weights file trained elsewhere (torch.save'd state dict or .safetensors)

@@ -10,5 +10,6 @@ observed_frames: 10   # the DCT's length: the last 10 observed frames
 output_frames: 10     # frames per pass; longer forecasts feed the passes back
 blocks: 48
 impl: fast            # fast (one product per FC over all windows) or reference (the authors' layout)
+stack_residual: false  # true (model=simlpe_2023): a skip around the whole block stack
 name: TCL + siMLPe    # how results and reports call it
 weights: null         # TCL's release: ../shared/checkpoints/tcl_simlpe/model.pth
