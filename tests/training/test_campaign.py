@@ -157,7 +157,7 @@ def test_speed_comes_from_the_latest_segments_of_this_device_and_precision() -> 
     assert speed_from_segments([*segments, short], here, "bf16-mixed") == (260 + 60) / 1400
 
 
-def test_a_running_job_goes_on_at_its_own_speed_and_a_partial_one_at_this_processs() -> None:
+def test_a_running_job_goes_on_at_its_own_speed_and_a_partial_one_at_this_process() -> None:
     """The dry run (2 threads) sees a job another process trains on 1 thread: its time left
     is at that process's speed; a partial job resumes here, at the row's speed here."""
     one = "cpu: AMD EPYC (x86_64), 1 thread"
