@@ -18,7 +18,7 @@ LAYERS = {
     "errors": 0,
     "run_state": 0,
     "reference": 0,
-    "precision_names": 0,
+    "run_names": 0,
     "data": 1,
     "models": 2,
     "drawing": 2,

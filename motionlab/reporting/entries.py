@@ -15,7 +15,7 @@ from dataclasses import replace
 
 from motionlab.evaluation.results import paper_row
 from motionlab.evaluation.schema import Results
-from motionlab.precision_names import short
+from motionlab.run_names import short, steps_label
 
 #: The record's budget and precision: an entry with these wins a tie for the row's name.
 RECORD_STEPS = 10_000
@@ -32,8 +32,7 @@ def entry_key(results: Results) -> tuple[str, int, str]:
 
 def label(row: str, steps: int, precision: str) -> str:
     """A non-main entry's name: the row, then its steps and precision."""
-    budget = f"{steps // 1000}k" if steps % 1000 == 0 else str(steps)
-    return f"{row} [{budget} steps, {short(precision)}]"
+    return f"{row} [{steps_label(steps)} steps, {short(precision)}]"
 
 
 def labelled(runs: list[Results]) -> tuple[list[Results], dict[str, str]]:

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 from motionlab.data.h36m import TEST_SUBJECT
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
-from motionlab.precision_names import short as short_precision
 from motionlab.reporting.cells import Comparison
 from motionlab.reporting.entries import entry_key
 from motionlab.reporting.training_curves import late_swing
+from motionlab.run_names import short as short_precision
 
 #: Differences from a published cell larger than this are listed with their likely causes.
 NOTABLE = 0.05

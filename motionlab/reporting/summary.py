@@ -14,10 +14,10 @@ from collections import defaultdict
 from motionlab.data.h36m import ACTIONS
 from motionlab.evaluation.results import counts_for, paper_row
 from motionlab.evaluation.schema import Results
-from motionlab.precision_names import short
 from motionlab.reference import published, table_layout
 from motionlab.reporting.cells import MISSING
 from motionlab.reporting.markdown import markdown_table
+from motionlab.run_names import short
 
 SUMMARY_MS = (80, 400)
 OFFICIAL = "srnn8"

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from motionlab.precision_names import LONG, short
+from motionlab.run_names import LONG, short, steps_label
 from motionlab.training.segments import KEY as SEGMENTS_KEY
 
 #: The steps of a plan entry that names none (the record's budget).
@@ -120,11 +120,6 @@ class JobState:
         if not self.steps_left:
             return 0.0
         return None if self.seconds_per_step is None else self.steps_left * self.seconds_per_step
-
-
-def steps_label(steps: int) -> str:
-    """10000 -> ``10k``; a count that is no whole thousand is written out."""
-    return f"{steps // 1000}k" if steps % 1000 == 0 else str(steps)
 
 
 def plan_jobs(
