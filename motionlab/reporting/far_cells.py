@@ -172,26 +172,39 @@ def budget_section(
 ) -> list[str]:
     """For each row trained both at the record's 10,000 steps and at the paper's 100,000:
     which of its cells moved towards the paper's with the longer budget and which did not,
-    the test of "the budget" as the cause of a far cell. Each side names its precision
-    (the two may differ: precision follows the machine a run was trained on)."""
+    the test of "the budget" as the cause of a far cell. Three decimals, so that a move
+    the table's two hide is seen; where the 10,000-step entry has several seeds, how many
+    moves are larger than twice their spread (smaller ones seed noise could make). Each
+    side names its precision (the two may differ: precision follows the machine a run was
+    trained on)."""
     diffs = {(c.table, c.row, c.action, c.ms): c.diff for c in compared if c.diff is not None}
+    spreads = {(c.table, c.row, c.action, c.ms): c.std for c in compared if c.std is not None}
     precision = {paper_row(r): entry_key(r)[2] for r in runs}
     lines = []
     for entry, row in sorted(base.items()):
         if entry == row or "[100k steps" not in entry:
             continue
-        towards, away = [], []
+        towards, away, beyond_noise, spread_known = [], [], 0, False
         for (table, name, action, ms), long in diffs.items():
             short = diffs.get((table, row, action, ms))
             if name != entry or short is None or action == "average":
                 continue
-            cell = f"{action} {ms} ms {short:+.2f} -> {long:+.2f}"
+            cell = f"{action} {ms} ms {short:+.3f} -> {long:+.3f}"
             (towards if abs(long) < abs(short) else away).append(cell)
+            std = spreads.get((table, row, action, ms))
+            spread_known |= std is not None
+            if std is not None and abs(short) - abs(long) > 2 * std:
+                beyond_noise += 1
         if towards or away:
             short_in, long_in = short_precision(precision[row]), short_precision(precision[entry])
+            noise = (
+                f", {beyond_noise} of them by more than twice the 10,000-step seeds' spread"
+                if spread_known
+                else ""
+            )
             lines += [
                 f"- {row}, 10,000 steps ({short_in}) -> 100,000 ({long_in}): {len(towards)} "
-                f"cell{'' if len(towards) == 1 else 's'} moved towards the paper "
+                f"cell{'' if len(towards) == 1 else 's'} moved towards the paper{noise} "
                 f"({', '.join(towards) or 'none'}); "
                 f"{len(away)} did not ({', '.join(away) or 'none'})."
                 + ("" if short_in == long_in else _PRECISIONS_DIFFER),

@@ -356,8 +356,12 @@ def test_entries_of_other_budgets_and_precisions_stand_apart(tmp_path: Path) -> 
     # every entry says its steps and whether its data were complete
     assert "| 100,000 | bf16 | 0 | 2 absent |" in glance
     budget = report.split("## The paper's budget")[1].split("##")[0]
-    assert f"walking 80 ms {0.35 - paper[80]:+.2f} -> +0.01" in budget
-    assert "- Residual sup. (MA), 10,000 steps (bf16) -> 100,000 (bf16): 1 cell moved" in budget
+    assert f"walking 80 ms {0.35 - paper[80]:+.3f} -> +0.010" in budget
+    # the paper's 0.28: a move from +0.07 to +0.01, under twice the seeds' std (0.071)
+    assert (
+        "- Residual sup. (MA), 10,000 steps (bf16) -> 100,000 (bf16): 1 cell moved towards "
+        "the paper, 0 of them by more than twice the 10,000-step seeds' spread"
+    ) in budget
     assert "precisions differ" not in budget
     assert report.index("## The record at a glance") < report.index("## Table 1 — walking")
     both = report.split("## One seed in both precisions")[1].split("##")[0]
@@ -381,6 +385,29 @@ def test_seeds_whose_chosen_checkpoints_differ_in_step_are_one_entry(tmp_path: P
     glance = section((tmp_path / "report.md").read_text(), "The record at a glance")
     [line] = [x for x in glance if x.startswith("| Residual sup. (MA)")]
     assert "| 28,850 | fp32 | 0, 1, 2 | complete | 0.40 ± 0.10" in line
+
+
+def test_a_move_towards_the_paper_larger_than_the_seed_spread_is_counted(
+    tmp_path: Path,
+) -> None:
+    """Seeds at 0.50 and 0.52 (std 0.014), the 100k run at the paper's walking 80 ms
+    (0.28) + 0.01: a move of 0.22, beyond twice the spread; the 160 ms cell, at 0.50 for
+    every run, moves away."""
+    for name, seed, steps, value in (
+        ("a", 0, 10_000, 0.50),
+        ("b", 1, 10_000, 0.52),
+        ("c", 0, 100_000, 0.29),
+    ):
+        fake_results(tmp_path / name, "Residual sup. (MA)", "all", {"walking": value}, seed=seed)
+        file = tmp_path / name / "results.json"
+        data = json.loads(file.read_text())
+        data["actions"]["walking"]["160"] = 0.50
+        data.update(step=steps, checkpoint="final", provenance={"precision": "bf16-mixed"})
+        file.write_text(json.dumps(data))
+    write_report(tmp_path)
+    [line] = section((tmp_path / "report.md").read_text(), "The paper's budget")[3:4]
+    assert "1 cell moved towards the paper, 1 of them by more than twice" in line
+    assert "(walking 80 ms +0.230 -> +0.010)" in line
 
 
 def test_a_budget_trained_in_another_precision_says_so(tmp_path: Path) -> None:
