@@ -184,22 +184,21 @@ def budget_section(
     for entry, row in sorted(base.items()):
         if entry == row or "[100k steps" not in entry:
             continue
-        towards, away, beyond_noise, spread_known = [], [], 0, False
+        towards, away, moves = [], [], []  # moves: (how much closer, the seeds' std)
         for (table, name, action, ms), long in diffs.items():
             short = diffs.get((table, row, action, ms))
             if name != entry or short is None or action == "average":
                 continue
             cell = f"{action} {ms} ms {short:+.3f} -> {long:+.3f}"
             (towards if abs(long) < abs(short) else away).append(cell)
-            std = spreads.get((table, row, action, ms))
-            spread_known |= std is not None
-            if std is not None and abs(short) - abs(long) > 2 * std:
-                beyond_noise += 1
+            if (std := spreads.get((table, row, action, ms))) is not None:
+                moves.append((abs(short) - abs(long), std))
         if towards or away:
             short_in, long_in = short_precision(precision[row]), short_precision(precision[entry])
+            beyond_noise = sum(closer > 2 * std for closer, std in moves)
             noise = (
                 f", {beyond_noise} of them by more than twice the 10,000-step seeds' spread"
-                if spread_known
+                if moves
                 else ""
             )
             lines += [

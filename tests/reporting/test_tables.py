@@ -408,6 +408,7 @@ def test_a_move_towards_the_paper_larger_than_the_seed_spread_is_counted(
     [line] = section((tmp_path / "report.md").read_text(), "The paper's budget")[3:4]
     assert "1 cell moved towards the paper, 1 of them by more than twice" in line
     assert "(walking 80 ms +0.230 -> +0.010)" in line
+    assert "did not (walking 160 ms +0.010 -> +0.010," in line  # the paper's 0.49
 
 
 def test_a_budget_trained_in_another_precision_says_so(tmp_path: Path) -> None:
