@@ -31,8 +31,8 @@ from motionlab.run_names import short, steps_label
 BUDGET_MS = (80, 400)
 #: The paper's budget.
 PAPER_STEPS = 100_000
-#: The width the legend takes at the figure's right edge.
-LEGEND_INCHES = 3.3
+#: The width the figure gives its legend, beside the panels' 4.2 in each.
+LEGEND_INCHES = 2.9
 
 #: The key of the average over a run's actions, beside the actions' own.
 AVERAGE = "average"
@@ -144,7 +144,7 @@ def budget_figure(panels: list[BudgetPanel]) -> Figure | None:
     10,000 steps and the paper's 100,000 both have room."""
     if not panels:
         return None
-    figure = Figure(figsize=(4.2 * len(panels) + LEGEND_INCHES, 3.4))
+    figure = Figure(figsize=(4.2 * len(panels) + LEGEND_INCHES, 3.4), layout="constrained")
     axes = figure.subplots(1, len(panels), squeeze=False)[0]
     for axis, panel in zip(axes, panels, strict=True):
         for k, ms in enumerate(BUDGET_MS):
@@ -175,8 +175,8 @@ def budget_figure(panels: list[BudgetPanel]) -> Figure | None:
         axis.set_xlabel("training step")
         axis.grid(alpha=0.3)
     axes[0].set_ylabel("Euler-angle error (srnn8)")
-    figure.legend(*axes[-1].get_legend_handles_labels(), fontsize=7, loc="center right")
-    figure.tight_layout(rect=(0, 0, 1 - LEGEND_INCHES / figure.get_figwidth(), 1))
+    # "outside": the layout gives the legend the width it needs, beside the last panel.
+    figure.legend(*axes[-1].get_legend_handles_labels(), fontsize=7, loc="outside right center")
     return figure
 
 

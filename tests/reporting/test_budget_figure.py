@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from motionlab.reporting.budget_figure import budget_figure, budget_panels
 from motionlab.reporting.paper import find_results, write_report
@@ -131,3 +132,17 @@ def test_a_single_action_row_is_drawn_for_its_action_beside_seeds_of_that_action
     assert panel.long == {80: {1000: 0.45}, 400: {1000: 0.95}}
     assert panel.seeds == [{80: {1000: 0.60}, 400: {1000: 1.10}}]
     assert panel.paper == {80: 0.44, 400: 1.34}  # the paper's Table 1, walking
+
+
+def test_the_legend_sits_beside_the_last_panel_inside_the_figure(record: Path) -> None:
+    figure = budget_figure(budget_panels(find_results(record)))
+    assert figure is not None
+    canvas = FigureCanvasAgg(figure)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    [legend] = figure.legends
+    box = legend.get_window_extent(renderer)
+    panel = figure.axes[-1].get_tightbbox(renderer)
+    gap_inches = (box.x0 - panel.x1) / figure.dpi
+    assert 0 <= gap_inches < 0.25, f"{gap_inches:.2f} in between the last panel and the legend"
+    assert box.x1 <= figure.bbox.x1, "the legend runs past the figure's right edge"
