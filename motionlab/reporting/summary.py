@@ -106,7 +106,7 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
         precision = str((first.provenance or {}).get("precision") or "") if steps else ""
         seeds = sorted({r.seed for r in group if r.seed is not None}) if steps else []
         euler, actions = _cells(group, "euler", 2)
-        mpjpe, _ = _cells(group, "mpjpe", 1)
+        mpjpe, mpjpe_actions = _cells(group, "mpjpe", 1)
         theirs = [paper.get((row, "walking"), {}).get(ms) for ms in SUMMARY_MS]
         if actions and all((row, a) in paper for a in actions):
             theirs += [statistics.fmean(paper[(row, a)][ms] for a in actions) for ms in SUMMARY_MS]
@@ -116,8 +116,12 @@ def summary_section(runs: list[Results], base: dict[str, str]) -> list[str]:
             ours if pub is None or ours == MISSING else f"{ours} ({pub:.2f})"
             for ours, pub in zip(euler, theirs, strict=True)
         ]
+        # A model scored in 3D only still says over how many actions its average is.
+        averaged = actions or mpjpe_actions
         label = (
-            entry if not actions else f"{entry} ({len(actions)} action{'s' * (len(actions) > 1)})"
+            entry
+            if not averaged
+            else f"{entry} ({len(averaged)} action{'s' * (len(averaged) > 1)})"
         )
         shown.append(
             [

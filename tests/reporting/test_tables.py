@@ -447,3 +447,14 @@ def test_a_metric_only_some_seeds_were_scored_by_names_those_seeds(tmp_path: Pat
 
     assert glance_line((1,)).endswith("| 0.33 ± 0.00 (0.81) |" + " 21.0 (seed 1) |" * 4)
     assert glance_line((0, 1)).endswith("| 0.33 ± 0.00 (0.81) |" + " 20.5 ± 0.7 |" * 4)
+
+
+def test_a_model_scored_in_3d_only_says_how_many_actions_it_averages(tmp_path: Path) -> None:
+    fake_results(tmp_path / "0", "STS-GCN", "all", {})
+    file = tmp_path / "0" / "results.json"
+    data = json.loads(file.read_text())
+    data["actions_mpjpe"] = {a: {str(m): 20.0 for m in PAPER_MS} for a in ("walking", "eating")}
+    file.write_text(json.dumps(data))
+    write_report(tmp_path)
+    glance = section((tmp_path / "report.md").read_text(), "The record at a glance")
+    assert any(x.startswith("| STS-GCN (2 actions) |") for x in glance), glance
