@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from matplotlib import colormaps
+from matplotlib.figure import Figure
 
 from motionlab.data.window_draws import PROTOCOLS
 from motionlab.evaluation.intervals import (
@@ -307,16 +309,22 @@ def _protocol_order(name: str) -> tuple[int, str]:
 
 
 def plot_protocol_averages(average: dict, path: Path) -> Path | None:
-    """Average Euler error vs time, one panel per protocol, interval bands per row."""
-    from matplotlib import colormaps
-    from matplotlib.figure import Figure
+    """:func:`protocol_figure` written to ``path``; None, and no file, without Euler rows."""
+    figure = protocol_figure(average)
+    if figure is None:
+        return None
+    figure.savefig(path, dpi=110, metadata={"Software": None})
+    return path
 
+
+def protocol_figure(average: dict) -> Figure | None:
+    """Average Euler error vs time, one panel per protocol, interval bands per row."""
     protocols = sorted({p for p, m, _ in average if m == "euler"}, key=_protocol_order)
     if not protocols:
         return None
     rows = sorted({r for p, m, r in average if m == "euler"})
     palette = colormaps["tab20" if len(rows) > 10 else "tab10"]
-    figure = Figure(figsize=(4.5 * len(protocols), 3.6))
+    figure = Figure(figsize=(4.2 * len(protocols) + 2.4, 3.6))  # the legend's 2.4 in
     axes = figure.subplots(1, len(protocols), sharey=True, squeeze=False)
     for axis, protocol in zip(axes[0], protocols, strict=True):
         for k, row in enumerate(rows):
@@ -333,7 +341,5 @@ def plot_protocol_averages(average: dict, path: Path) -> Path | None:
         "average Euler-angle error",
         "Error vs time per protocol (bands: 95% intervals)",
         legend_size=7,
-        legend_width=0.16,
     )
-    figure.savefig(path, dpi=110, metadata={"Software": None})
-    return path
+    return figure

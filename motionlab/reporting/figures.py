@@ -23,11 +23,11 @@ def finish_time_panels(
     ylabel: str,
     title: str,
     legend_size: float,
-    legend_width: float,
 ) -> None:
     """Panels of error against time side by side: each titled, one y label, and one legend
-    at the figure's right edge (``legend_width`` of it) naming the lines of every panel
-    once, so a row drawn in some panels only is still named."""
+    beside the last panel naming the lines of every panel once, so a row drawn in some
+    panels only is still named. The constrained layout gives the legend the width its
+    labels need and the panels the rest of the figure."""
     for axis, name in zip(axes, titles, strict=True):
         axis.set_title(name)
         axis.set_xlabel("ms after the last observed frame")
@@ -37,9 +37,9 @@ def finish_time_panels(
     for axis in axes:
         for handle, label in zip(*axis.get_legend_handles_labels(), strict=True):
             legend.setdefault(label, handle)
-    figure.legend(legend.values(), legend.keys(), fontsize=legend_size, loc="center right")
+    figure.set_layout_engine("constrained")
+    figure.legend(legend.values(), legend.keys(), fontsize=legend_size, loc="outside right center")
     figure.suptitle(title)
-    figure.tight_layout(rect=(0, 0, 1 - legend_width, 1))
 
 
 def plot_error_curves(

@@ -42,7 +42,7 @@ def leaderboard_figure(board: Board) -> Figure:
     palette = colormaps["tab20" if len(rows) > 10 else "tab10"]
     colour = {row: palette(k % palette.N) for k, row in enumerate(rows)}
     printed = [p for p in printed_3d() if p.averaging == "frame" and p.values]
-    figure = Figure(figsize=(4.6 * len(board.protocols), 4.2))
+    figure = Figure(figsize=(4.0 * len(board.protocols) + 3.0, 4.2))  # the legend's 3 in
     axes = figure.subplots(1, len(board.protocols), sharey=True, squeeze=False)
     for axis, protocol in zip(axes[0], board.protocols, strict=True):
         for row in ranked[protocol]:
@@ -71,6 +71,5 @@ def leaderboard_figure(board: Board) -> Figure:
         "MPJPE (mm), average over actions",
         "The leaderboard against time (bands: 95% intervals)",
         legend_size=6.5,
-        legend_width=0.2,
     )
     return figure

@@ -230,3 +230,13 @@ def test_the_figure_draws_each_ranked_row_and_the_printed_numbers_at_the_horizon
     printed = lines["siMLPe (printed, random256)"]
     assert list(printed.get_xdata())[-1] == 1000 and list(printed.get_ydata())[-1] == 109.4
     assert not any(label.startswith("STS-GCN (printed") for label in lines)
+
+
+def test_the_figures_legend_sits_beside_its_panels_inside_the_figure() -> None:
+    from figure_layout import legend_gap_inches
+
+    from motionlab.reporting.leaderboard_figure import leaderboard_figure
+
+    runs = [results(f"Model {k}", 1.0 + 0.1 * k, weights="w") for k in range(6)]
+    figure = leaderboard_figure(board_of(runs, Bootstrap(resamples=50)))
+    assert 0 <= legend_gap_inches(figure) < 0.25
