@@ -16,6 +16,7 @@ def legend_gap_inches(figure: Figure) -> float:
     [legend] = figure.legends
     box = legend.get_window_extent(renderer)
     panels = [axis.get_tightbbox(renderer) for axis in figure.axes]
+    # half a pixel: the edge's rounding
     assert box.x1 <= figure.bbox.x1 + 0.5, "the legend runs past the figure's right edge"
     assert all(not box.overlaps(panel) for panel in panels), "the legend covers a panel"
     return (box.x0 - max(panel.x1 for panel in panels)) / figure.dpi

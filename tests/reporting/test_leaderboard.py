@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from figure_layout import legend_gap_inches
 
 from motionlab.evaluation.intervals import Bootstrap
 from motionlab.evaluation.schema import Results
@@ -233,8 +234,6 @@ def test_the_figure_draws_each_ranked_row_and_the_printed_numbers_at_the_horizon
 
 
 def test_the_figures_legend_sits_beside_its_panels_inside_the_figure() -> None:
-    from figure_layout import legend_gap_inches
-
     from motionlab.reporting.leaderboard_figure import leaderboard_figure
 
     runs = [results(f"Model {k}", 1.0 + 0.1 * k, weights="w") for k in range(6)]
