@@ -39,6 +39,7 @@ from motionlab.reporting.cells import (
 from motionlab.reporting.entries import labelled
 from motionlab.reporting.far_cells import budget_section, differences_section
 from motionlab.reporting.figures import plot_error_curves, plot_training_curves
+from motionlab.reporting.frame_figure import plot_frames
 from motionlab.reporting.leaderboard import leaderboard_section
 from motionlab.reporting.leaderboard_figure import plot_leaderboard
 from motionlab.reporting.markdown import markdown_table
@@ -226,9 +227,9 @@ def write_report(
     """report.md (or ``markdown_path``), report.csv and figure3.png of every run below
     ``folder``, and for the runs that kept per-window errors protocols.csv and
     protocols.png (every protocol with intervals), for those with a 3D error
-    leaderboard.png, for runs that held S11 out selection.png, and for a row trained at
-    both budgets budget.png; a ``notes.md`` in ``folder`` is included as the report's
-    prose."""
+    leaderboard.png and frames.png, for runs that held S11 out selection.png, and for a
+    row trained at both budgets budget.png; a ``notes.md`` in ``folder`` is included as
+    the report's prose."""
     found = runs = find_results(folder)
     if not runs:
         raise ResultsError(
@@ -272,6 +273,8 @@ def write_report(
     board = board_of(everything, bootstrap or Bootstrap())
     board_figure = plot_leaderboard(board, out / "leaderboard.png") if board else None
     written += [board_figure] if board_figure else []
+    frames = plot_frames(board, out / "frames.png") if board else None
+    written += [frames] if frames else []
     selection = plot_selection(everything, out / "selection.png")
     written += [selection] if selection else []
     budget = plot_budget(budget_panels(found), out / "budget.png")
@@ -295,6 +298,7 @@ def write_report(
         *protocol_lines,
         *([f"![Error vs time per protocol]({link(bands)})", ""] if bands else []),
         *leaderboard_section(board, link(board_figure) if board_figure else None),
+        *([f"![Each run's error at every predicted frame]({link(frames)})", ""] if frames else []),
         *(
             [f"![How each run that held S11 out chose its checkpoint]({link(selection)})", ""]
             if selection

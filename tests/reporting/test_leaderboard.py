@@ -239,3 +239,33 @@ def test_the_figures_legend_sits_beside_its_panels_inside_the_figure() -> None:
     runs = [results(f"Model {k}", 1.0 + 0.1 * k, weights="w") for k in range(6)]
     figure = leaderboard_figure(board_of(runs, Bootstrap(resamples=50)))
     assert 0 <= legend_gap_inches(figure) < 0.25
+
+
+def test_the_frame_figure_draws_each_run_apart_under_its_headline_rule() -> None:
+    from motionlab.reporting.frame_figure import frame_figure, run_curves
+
+    s11 = {"rule": "s11", "title": "chosen on S11", "headline": True}
+    oracle = {"rule": "test", "title": "chosen on S5 (oracle)", "headline": False}
+    spiked = [10.0 * k for k in range(1, 26)]
+    spiked[-1] = 900.0  # one bad output frame, at 1000 ms
+    runs = (
+        results("STS-GCN (h36_3d_25frames_ckpt)", weights="w", curve=list(range(1, 26))),
+        results("Mine", step=100, selection=s11, seed=0, curve=[5.0] * 25),
+        results("Mine", step=100, selection=s11, seed=1, curve=spiked),
+        results("Mine", step=80, selection=oracle, seed=0, curve=[1.0] * 25),
+    )
+    board = board_of(runs, Bootstrap(resamples=20))
+    curves = run_curves(board)
+    assert sorted(curves) == [
+        "Mine · chosen on S11, seed 0",
+        "Mine · chosen on S11, seed 1",
+        "STS-GCN (h36_3d_25frames_ckpt)",
+    ]
+    # each run its own line, not the row's mean: seed 1's spike stays whole
+    np.testing.assert_allclose(curves["Mine · chosen on S11, seed 1"], spiked)
+    np.testing.assert_allclose(curves["STS-GCN (h36_3d_25frames_ckpt)"], range(1, 26))
+    figure = frame_figure(board)
+    assert figure is not None
+    [line] = [x for x in figure.axes[0].get_lines() if x.get_label().endswith("seed 1")]
+    assert list(line.get_xdata())[-1] == 1000 and list(line.get_ydata())[-1] == 900.0
+    assert 0 <= legend_gap_inches(figure) < 0.25
