@@ -32,7 +32,7 @@ from motionlab.evaluation.schema import Results
 from motionlab.reporting.cells import MISSING
 from motionlab.reporting.field3d import METRIC as FIELD_METRIC
 from motionlab.reporting.field3d import field_section
-from motionlab.reporting.figures import finish_time_panels
+from motionlab.reporting.figures import finish_time_panels, save_figure
 from motionlab.reporting.markdown import markdown_table
 
 log = logging.getLogger(__name__)
@@ -310,11 +310,7 @@ def _protocol_order(name: str) -> tuple[int, str]:
 
 def plot_protocol_averages(average: dict, path: Path) -> Path | None:
     """:func:`protocol_figure` written to ``path``; None, and no file, without Euler rows."""
-    figure = protocol_figure(average)
-    if figure is None:
-        return None
-    figure.savefig(path, dpi=110, metadata={"Software": None})
-    return path
+    return save_figure(protocol_figure(average), path)
 
 
 def protocol_figure(average: dict) -> Figure | None:

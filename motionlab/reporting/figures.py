@@ -16,6 +16,15 @@ from matplotlib.figure import Figure
 from motionlab.data.h36m import FRAME_MS
 
 
+def save_figure(figure: Figure | None, path: Path) -> Path | None:
+    """``figure`` written to ``path`` at 110 dpi without matplotlib's version stamp, so
+    that the same record draws the same bytes; None, and no file, without a figure."""
+    if figure is None:
+        return None
+    figure.savefig(path, dpi=110, metadata={"Software": None})
+    return path
+
+
 def finish_time_panels(
     figure: Figure,
     axes: Sequence[Any],

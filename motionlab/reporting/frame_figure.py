@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from motionlab.data.h36m import FRAME_MS
 from motionlab.evaluation.results import paper_row
 from motionlab.reporting.board import RELEASED, Board
-from motionlab.reporting.figures import finish_time_panels
+from motionlab.reporting.figures import finish_time_panels, save_figure
 
 #: The protocol drawn: the one later work's own test code draws.
 FRAME_PROTOCOL = "random256"
@@ -68,8 +68,4 @@ def frame_figure(board: Board, protocol: str = FRAME_PROTOCOL) -> Figure | None:
 
 def plot_frames(board: Board, path: Path) -> Path | None:
     """:func:`frame_figure` written to ``path``; None, and no file, without curves."""
-    figure = frame_figure(board)
-    if figure is None:
-        return None
-    figure.savefig(path, dpi=110, metadata={"Software": None})
-    return path
+    return save_figure(frame_figure(board), path)

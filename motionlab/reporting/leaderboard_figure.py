@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 from motionlab.evaluation.results import SELECTION_TITLES
 from motionlab.reference import printed_3d
 from motionlab.reporting.board import NOTHING_TRAINED, RELEASED, Board, ranked_rows
-from motionlab.reporting.figures import finish_time_panels
+from motionlab.reporting.figures import finish_time_panels, save_figure
 
 #: The line of a row by how its checkpoint was chosen; any other (a trained run) dashed.
 LINE_STYLE = {RELEASED: "-", NOTHING_TRAINED: ":", SELECTION_TITLES["test"]: "-."}
@@ -30,7 +30,7 @@ PRINTED_MARKERS = ("x", "+", "^", "s", "D", "v", "o", "*", "P")
 
 def plot_leaderboard(board: Board, path: Path) -> Path:
     """:func:`leaderboard_figure` written to ``path``."""
-    leaderboard_figure(board).savefig(path, dpi=110, metadata={"Software": None})
+    save_figure(leaderboard_figure(board), path)
     return path
 
 
