@@ -17,10 +17,11 @@ from matplotlib.figure import Figure
 
 from motionlab.data.h36m import FRAME_MS
 from motionlab.evaluation.results import paper_row
-from motionlab.reporting.board import RELEASED, Board
+from motionlab.reporting.board import Board
 from motionlab.reporting.figures import finish_time_panels, save_figure
 
-#: The protocol drawn: the one later work's own test code draws.
+#: The protocol drawn: the 256 seeded windows per action of siMLPe's, STS-GCN's and TCL's
+#: own test code.
 FRAME_PROTOCOL = "random256"
 
 
@@ -35,11 +36,8 @@ def run_curves(board: Board, protocol: str = FRAME_PROTOCOL) -> dict[str, np.nda
         if not per_frame or (results.selection and not results.selection.get("headline", True)):
             continue
         row = paper_row(results)
-        label = (
-            row
-            if board.checkpoint.get(row) == RELEASED or not results.step
-            else (f"{row}, seed {results.seed}")
-        )
+        # released weights and baselines have no seed of ours
+        label = row if not results.step else f"{row}, seed {results.seed}"
         curves[label] = np.mean([per_frame[a] for a in sorted(per_frame)], axis=0)
     return curves
 
