@@ -25,6 +25,7 @@ from motionlab.evaluation.schema import Results
 from motionlab.evaluation.validation_file import FILE, curves
 from motionlab.reference import published
 from motionlab.reporting.entries import RECORD_STEPS, entry_key
+from motionlab.reporting.figures import save_figure
 from motionlab.run_names import short, steps_label
 
 #: The horizons drawn (the opening table's).
@@ -182,8 +183,4 @@ def budget_figure(panels: list[BudgetPanel]) -> Figure | None:
 
 def plot_budget(panels: list[BudgetPanel], path: str | Path) -> Path | None:
     """:func:`budget_figure` written to ``path``; None, and no file, without panels."""
-    figure = budget_figure(panels)
-    if figure is None:
-        return None
-    figure.savefig(path, dpi=110)
-    return Path(path)
+    return save_figure(budget_figure(panels), Path(path))

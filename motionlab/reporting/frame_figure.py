@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 
 from motionlab.data.h36m import FRAME_MS
 from motionlab.evaluation.results import paper_row
-from motionlab.reporting.board import Board
+from motionlab.reporting.board import Board, leaderboard_only
 from motionlab.reporting.figures import finish_time_panels, save_figure
 
 #: The protocol drawn: the 256 seeded windows per action of siMLPe's, STS-GCN's and TCL's
@@ -33,7 +33,7 @@ def run_curves(board: Board, protocol: str = FRAME_PROTOCOL) -> dict[str, np.nda
     for results in board.runs:
         scores = results.protocols.get(protocol)
         per_frame = scores.per_frame_of("mpjpe") if scores else None
-        if not per_frame or (results.selection and not results.selection.get("headline", True)):
+        if not per_frame or leaderboard_only(results):
             continue
         row = paper_row(results)
         # released weights and baselines have no seed of ours
